@@ -1,0 +1,22 @@
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+set(_targets mpsquake_kernels)
+if(MPSQUAKE_BUILD_SIM)
+  list(APPEND _targets mpsquake_sim)
+endif()
+install(TARGETS ${_targets} EXPORT mpsquakeTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/mpsquake DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+if(TARGET mpsquake)
+  install(TARGETS mpsquake RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+install(EXPORT mpsquakeTargets NAMESPACE mpsquake:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mpsquake)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/mpsquakeConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/mpsquakeConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mpsquake)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/mpsquakeConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/mpsquakeConfig.cmake ${PROJECT_BINARY_DIR}/mpsquakeConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mpsquake)

@@ -1,0 +1,71 @@
+// mpsquake/executor.hpp: how the library runs loops in parallel without
+// owning threads.
+//
+// An executor runs `body(begin, end)` over disjoint chunks that cover
+// [0, n), every chunk boundary a multiple of `grain`, and returns when all
+// are done. The library calls it only for outer loops over particles; the
+// kernels write nothing outside their chunk, so any executor, any chunking
+// and any number of workers give bitwise the same results. A host solver
+// implements this interface on its own job system (Jolt's JobSystem, Box2D's
+// task callbacks work the same way); serial_executor and tbb_executor are the
+// two adapters shipped here.
+#pragma once
+#include <cstddef>
+#include <memory>
+#include <type_traits>
+#include <utility>
+
+namespace mpsquake {
+
+/// A non-owning reference to a callable void(size_t begin, size_t end).
+class range_fn {
+ public:
+  template <class F, class = std::enable_if_t<!std::is_same_v<std::decay_t<F>, range_fn>>>
+  range_fn(F&& f) noexcept  // NOLINT: implicit by design
+      : obj_(const_cast<void*>(static_cast<const void*>(&f))),
+        call_([](void* o, std::size_t b, std::size_t e) { (*static_cast<std::remove_reference_t<F>*>(o))(b, e); }) {}
+  void operator()(std::size_t b, std::size_t e) const { call_(obj_, b, e); }
+
+ private:
+  void* obj_;
+  void (*call_)(void*, std::size_t, std::size_t);
+};
+
+class executor {
+ public:
+  virtual ~executor() = default;
+  /// Number of workers that may run chunks at once.
+  virtual unsigned concurrency() const noexcept = 0;
+  virtual void parallel_for(std::size_t n, std::size_t grain, range_fn body) = 0;
+};
+
+/// Runs every chunk on the calling thread, in order.
+class serial_executor final : public executor {
+ public:
+  unsigned concurrency() const noexcept override { return 1; }
+  void parallel_for(std::size_t n, std::size_t grain, range_fn body) override;
+};
+
+/// oneTBB adapter: a task_arena of `threads` workers (0: all cores), static
+/// chunking of `grain`-aligned blocks.
+class tbb_executor final : public executor {
+ public:
+  explicit tbb_executor(unsigned threads = 0);
+  ~tbb_executor() override;
+  tbb_executor(const tbb_executor&) = delete;
+  tbb_executor& operator=(const tbb_executor&) = delete;
+  unsigned concurrency() const noexcept override;
+  void parallel_for(std::size_t n, std::size_t grain, range_fn body) override;
+  /// Runs f inside this executor's arena (for flow graphs built on it).
+  template <class F>
+  void run(F&& f) {
+    run_impl(range_fn([&](std::size_t, std::size_t) { f(); }));
+  }
+
+ private:
+  void run_impl(range_fn f);
+  struct impl;
+  std::unique_ptr<impl> impl_;
+};
+
+}  // namespace mpsquake

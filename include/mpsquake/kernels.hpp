@@ -1,0 +1,71 @@
+// mpsquake/kernels.hpp: the elastic kernel entry points.
+//
+// One step of the elastic MPS solid is two passes over the particles, each a
+// loop over particle batches (lanes = consecutive particles of the Morton
+// order) and, inside, over the neighbour slots:
+//
+//   pressure_pass:          p_i = -lambda_i (d/n0) sum_j w_ij c_ij / |r0_ij|       (Eq. 13)
+//   force_pass:             f_i = sum_j K_ij u_ij - (V d/n0) sum_j (p_i+p_j) w_ij r_ij/|r_ij|^2
+//                           t_i = sum_j 1/2 K_ij r_ij x u_ij                          (Eqs. 8, 9, 12, 14-16)
+//   integrate_pass:         leapfrog v += dt (f/m + g), u += dt v                   (Eqs. 17-20)
+//   force_integrate_pass:   force_pass and integrate_pass fused (the fast path).
+//
+// with u_ij = r_ij - R(theta_ij) r0_ij, c_ij = u_ij . r_ij / |r_ij| (Eqs. 2-4).
+// Normal plus shear force K (u^n + u^s) is K u_ij, and r_ij x u^s = r_ij x u_ij,
+// so the elastic kernels need no normal/shear split; the failure kernels will.
+//
+// Every kernel reads the state at step n and writes only the entries of the
+// particles in its range: ranges can run concurrently on any partition and
+// the result is bitwise the same (each particle sums its slots in slot order).
+// `begin` and `end` must be multiples of max_lanes (end <= stride).
+//
+// Each kernel exists as a scalar reference twin (isa::scalar) and as xsimd
+// versions compiled for SSE2 (the portable fallback of x86-64), AVX2+FMA and
+// AVX-512; `best_isa()` picks the widest the CPU has at run time.
+#pragma once
+#include <cstddef>
+#include <span>
+#include <string_view>
+
+#include "mpsquake/views.hpp"
+
+namespace mpsquake {
+
+enum class isa { scalar, sse2, avx2, avx512 };
+
+std::string_view isa_name(isa);
+/// Whether this build has kernels for `i` and this CPU can run them.
+bool isa_available(isa i) noexcept;
+/// The widest available instruction set (scalar when built without SIMD).
+isa best_isa() noexcept;
+/// All available instruction sets, scalar first.
+std::span<const isa> available_isas() noexcept;
+/// Parse "scalar", "sse2", "avx2", "avx512" or "best"; throws on anything else.
+isa parse_isa(std::string_view);
+
+template <class Real>
+void pressure_pass(isa, const neighbour_view<Real>&, const material_view<Real>&,
+                   const state_view<Real>&, const pair_coeffs<Real>&, Real* p,
+                   std::size_t begin, std::size_t end);
+
+template <class Real>
+void force_pass(isa, const neighbour_view<Real>&, const material_view<Real>&,
+                const state_view<Real>&, const pair_coeffs<Real>&, const Real* p,
+                const force_view<Real>& out, std::size_t begin, std::size_t end);
+
+template <class Real>
+void integrate_pass(isa, const material_view<Real>&, const state_view<Real>&,
+                    const force_view<Real>& f, const velocity_view<Real>&,
+                    const state_out<Real>&, const step_params<Real>&,
+                    std::size_t begin, std::size_t end);
+
+/// force_pass + integrate_pass in one sweep. If `store` has non-null
+/// pointers the restoring force and torque are also written there.
+template <class Real>
+void force_integrate_pass(isa, const neighbour_view<Real>&, const material_view<Real>&,
+                          const state_view<Real>&, const pair_coeffs<Real>&, const Real* p,
+                          const velocity_view<Real>&, const state_out<Real>&,
+                          const step_params<Real>&, const force_view<Real>& store,
+                          std::size_t begin, std::size_t end);
+
+}  // namespace mpsquake

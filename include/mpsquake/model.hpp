@@ -1,0 +1,161 @@
+// mpsquake/model.hpp: the particle and bond storage of one body, and its
+// generation on a square lattice.
+//
+// Storage is a structure of arrays, every array `stride` long (the particle
+// count padded to max_lanes) and 64-byte aligned. Particles are kept in the
+// Morton order of their cells; `id` is a stable identity that survives
+// re-sorting (index_of_id is its reverse map), and the neighbour table is
+// permuted with the particles, so bonds and their state follow.
+//
+// The state is double-buffered: the force pass reads time level n from
+// buffer `cur` and writes n+1 into the other; swap_state() flips them.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mpsquake/aligned_vector.hpp"
+#include "mpsquake/views.hpp"
+
+namespace mpsquake {
+
+/// Elastic constants of one material (SI units: kg/m3, Pa).
+struct material {
+  std::string name;
+  double rho = 0;
+  double mu = 0;
+  double lambda = 0;
+
+  /// From the engineering constants of the shared cases: unit weight in
+  /// kN/m3 (rho = gamma / 9.81 m/s2), shear modulus G in MPa and Poisson's
+  /// ratio; plane strain, lambda = 2 G nu / (1 - 2 nu). Throws on values
+  /// outside their physical range.
+  static material from_engineering(std::string name, double unit_weight_kn_m3, double shear_mpa,
+                                   double poisson);
+  double vp() const;  ///< sqrt((lambda + 2 mu) / rho)
+  double vs() const;  ///< sqrt(mu / rho)
+  double poisson() const;
+};
+
+struct point2 {
+  double x = 0;
+  double y = 0;
+};
+
+/// A simple polygon (no holes), vertices in either orientation.
+struct polygon {
+  std::vector<point2> vertices;
+  /// Centre-inside test; points on an edge count as inside.
+  bool contains(point2 p) const;
+  static polygon rectangle(double x0, double y0, double x1, double y1);
+};
+
+/// Where the material index of a lattice point comes from: the last region
+/// that contains it, else `default_material`.
+struct region {
+  polygon shape;
+  int material = 0;
+};
+
+struct lattice_spec {
+  double D = 1;            ///< lattice spacing = particle diameter (m)
+  double re_over_D = 2.1;  ///< influence radius re / D (2.1: 12 neighbours, 3.1: 28)
+  polygon domain;          ///< lattice centres (D/2 + i D, D/2 + j D) kept inside it
+  std::vector<material> materials;
+  std::vector<region> regions;
+  int default_material = 0;
+  /// Periodic lengths (0: not periodic). A periodic direction bonds across
+  /// the period with the minimum-image reference vector.
+  double period_x = 0;
+  double period_y = 0;
+  /// Cells for the Morton order, in units of D (0: one cell per re).
+  double cell_over_D = 0;
+};
+
+/// Lattice constant n0 (Eq. 11): sum of w over the neighbours of an interior
+/// particle of the perfect square lattice, for re = re_over_D * D.
+double lattice_n0(double re_over_D);
+/// Number of lattice neighbours within re of an interior particle.
+int lattice_neighbours(double re_over_D);
+
+/// Interleaves the bits of (ix, iy): the Morton key of a cell.
+std::uint64_t morton_key(std::uint32_t ix, std::uint32_t iy) noexcept;
+
+template <class Real>
+class model {
+ public:
+  // --- sizes and constants
+  std::size_t n = 0;       ///< particles
+  std::size_t stride = 0;  ///< padded particle count
+  int slots = 0;           ///< neighbour slots per particle
+  double D = 0;
+  double re = 0;
+  double n0 = 0;
+  std::vector<material> materials;
+
+  // --- identity and geometry (not read by the kernels)
+  avector<double> x0, y0;        ///< reference positions X
+  avector<std::int32_t> id;      ///< stable identity of the particle at each index
+  avector<std::int32_t> mat;     ///< material index
+  avector<std::int32_t> nbonds;  ///< real (non-padding) slots per particle
+  std::vector<std::int32_t> index_of_id;
+
+  // --- per-particle constants
+  avector<Real> inv_m, inv_i, mu, lam;
+
+  // --- kinematic state, double-buffered, and leapfrog velocities
+  std::array<avector<Real>, 2> ux, uy, th, qs, qc;
+  int cur = 0;
+  avector<Real> vx, vy, om;
+
+  // --- per-step outputs
+  avector<Real> p;           ///< pressure of the last pressure pass
+  avector<Real> fx, fy, tq;  ///< restoring force of the last force pass (if stored)
+
+  // --- neighbour table, slot-major: entry (k, i) at k * stride + i
+  avector<index_t<Real>> nbr;
+  avector<Real> r0x, r0y, inv_r0;
+
+  pair_coeffs<Real> coeffs() const;
+  neighbour_view<Real> neighbours() const;
+  material_view<Real> material_data() const;
+  state_view<Real> state() const;
+  state_out<Real> next_state();
+  velocity_view<Real> velocities();
+  force_view<Real> forces();
+  void swap_state() noexcept { cur ^= 1; }
+
+  /// Particle i no longer moves (inv_m = inv_i = 0): a clamp.
+  void fix(std::size_t i);
+  /// Sets u, theta of the current state (keeps the quarter-angle sin/cos in step).
+  void set_displacement(std::size_t i, double ux_, double uy_, double th_);
+  /// Number of real bonds (each counted once).
+  std::size_t bond_count() const;
+
+  /// Re-sorts the particles: new index k holds the particle that was at perm[k].
+  /// Every array follows, neighbour indices are remapped, identities kept.
+  void reorder(std::span<const std::int32_t> perm);
+
+  /// Sorts the particles into the Morton order of their cells of size `cell`.
+  void morton_sort(double cell);
+};
+
+/// Generates the lattice, materials and bonds of `spec`, Morton-sorted.
+/// Throws std::invalid_argument with the offending field on bad input.
+template <class Real>
+model<Real> build_lattice(const lattice_spec& spec);
+
+/// Builds a model from explicit points (x, y, material index) with bonds
+/// between every pair closer than re = re_over_D * D.
+template <class Real>
+model<Real> build_from_points(std::span<const point2> points, std::span<const int> material_index,
+                              std::vector<material> materials, double D, double re_over_D,
+                              double period_x = 0, double period_y = 0, double cell_over_D = 0);
+
+/// The same model in another precision (the same bonds and order).
+template <class To, class From>
+model<To> convert(const model<From>& m);
+
+}  // namespace mpsquake

@@ -1,0 +1,103 @@
+// mpsquake/views.hpp: the non-owning views the kernels work on.
+//
+// Every kernel is a free function over these views and an index range; the
+// views are plain structs of pointers, so a host solver can point them at its
+// own arrays (see examples/host_solver.cpp). Layout rules a host must follow:
+//
+//  * particle arrays have `stride` entries (a multiple of max_lanes) and are
+//    aligned to array_alignment; entries past the real particles are padding
+//    and must hold inert values: inv_m = inv_i = 0, finite state;
+//  * neighbour tables are slot-major: slot k of particle i lives at
+//    k * stride + i. Every particle has `slots` slots; unused slots point at
+//    the particle itself with r0 = (re, 0) and inv_r0 = 1 / re, which gives
+//    weight w = re/|r0| - 1 = 0 exactly, hence no force and no NaN;
+//  * the table is a full list: bond (i, j) appears in the slots of i with r0
+//    and in those of j with -r0 (bitwise negation), so each particle sums its
+//    own bonds and no kernel ever writes another particle's data.
+#pragma once
+#include <cstddef>
+
+#include "mpsquake/config.hpp"
+
+namespace mpsquake {
+
+/// Bond topology and reference vectors (Eqs. 1, 10). r0 is the reference
+/// vector X_j - X_i (later: the slipped reference, Eq. 34); the current bond
+/// vector is r_ij = r0 + (u_j - u_i), formed from small numbers only, so that
+/// float keeps its resolution far from the origin.
+template <class Real>
+struct neighbour_view {
+  std::size_t stride = 0;  ///< padded particle count, multiple of max_lanes
+  int slots = 0;           ///< neighbour slots per particle
+  const index_t<Real>* j = nullptr;
+  const Real* r0x = nullptr;
+  const Real* r0y = nullptr;
+  const Real* inv_r0 = nullptr;  ///< 1 / |r0|
+};
+
+/// Per-particle constants derived from its material.
+template <class Real>
+struct material_view {
+  const Real* mu = nullptr;      ///< Lame mu (Pa)
+  const Real* lam = nullptr;     ///< Lame lambda (Pa)
+  const Real* inv_m = nullptr;   ///< 1 / (rho D^2); 0 for a fixed particle
+  const Real* inv_i = nullptr;   ///< 1 / (rho D^4 / 6); 0 for a fixed particle
+};
+
+/// Kinematic state at one time level. qs, qc hold sin(theta/4), cos(theta/4):
+/// the kernels build R(theta_ij) of the mean rotation from them without a
+/// per-bond sin/cos and without the cancellation of cos(theta) - 1.
+template <class Real>
+struct state_view {
+  const Real* ux = nullptr;
+  const Real* uy = nullptr;
+  const Real* th = nullptr;
+  const Real* qs = nullptr;
+  const Real* qc = nullptr;
+};
+
+template <class Real>
+struct state_out {
+  Real* ux = nullptr;
+  Real* uy = nullptr;
+  Real* th = nullptr;
+  Real* qs = nullptr;
+  Real* qc = nullptr;
+};
+
+/// Leapfrog velocities (at the half step n - 1/2 on entry, n + 1/2 on exit).
+template <class Real>
+struct velocity_view {
+  Real* vx = nullptr;
+  Real* vy = nullptr;
+  Real* om = nullptr;
+};
+
+/// Restoring force and torque per particle (N/m, N m/m for unit thickness).
+template <class Real>
+struct force_view {
+  Real* fx = nullptr;
+  Real* fy = nullptr;
+  Real* tq = nullptr;
+};
+
+/// Scene constants of the pair terms, Eqs. 8, 9, 12, 13 (V = D^2 the
+/// particle volume per unit thickness, n0 the constant number density):
+///   K_ij  = k_normal * mu_ij * w_ij / |r0|^2,   k_normal = V 4 d / n0
+///   p_i   = -lambda_i * k_pressure * sum_j w_ij c_ij / |r0|,  k_pressure = d / n0
+///   f_p   = -k_pressure_force * sum_j (p_i + p_j) w_ij r_ij / |r_ij|^2,  = V d / n0
+template <class Real>
+struct pair_coeffs {
+  Real re = 0;
+  Real k_normal = 0;
+  Real k_pressure = 0;
+  Real k_pressure_force = 0;
+};
+
+/// Parameters of one leapfrog step.
+template <class Real>
+struct step_params {
+  Real dt = 0;
+};
+
+}  // namespace mpsquake

@@ -1,0 +1,133 @@
+// kernels/diagnostics.cpp: momentum, energy, virial stress, state hash (all
+// accumulated in double, serially, in index order: reproducible).
+#include "mpsquake/diagnostics.hpp"
+
+#include <cmath>
+#include <cstring>
+
+namespace mpsquake {
+
+namespace {
+struct bond_d {
+  double ex, ey, rx, ry, w, inv_r0;
+};
+template <class Real>
+bond_d bond_at(const model<Real>& m, std::size_t i, int k) {
+  const auto s = m.state();
+  const std::size_t off = std::size_t(k) * m.stride + i;
+  const std::size_t j = std::size_t(m.nbr[off]);
+  const double dux = double(s.ux[j]) - double(s.ux[i]);
+  const double duy = double(s.uy[j]) - double(s.uy[i]);
+  const double t = 0.5 * (double(s.th[i]) + double(s.th[j]));
+  const double r0x = m.r0x[off], r0y = m.r0y[off];
+  bond_d b;
+  b.rx = r0x + dux;
+  b.ry = r0y + duy;
+  const double h = 2 * std::sin(0.5 * t) * std::sin(0.5 * t), sn = std::sin(t);
+  b.ex = dux + h * r0x + sn * r0y;
+  b.ey = duy - sn * r0x + h * r0y;
+  b.inv_r0 = m.inv_r0[off];
+  b.w = std::max(m.re * b.inv_r0 - 1, 0.0);
+  return b;
+}
+}  // namespace
+
+template <class Real>
+momentum total_momentum(const model<Real>& m) {
+  momentum r;
+  const auto s = m.state();
+  for (std::size_t i = 0; i < m.n; ++i) {
+    if (m.inv_m[i] == 0) continue;
+    const double mass = 1 / double(m.inv_m[i]);
+    const double I = 1 / double(m.inv_i[i]);
+    const double x = m.x0[i] + double(s.ux[i]), y = m.y0[i] + double(s.uy[i]);
+    r.px += mass * double(m.vx[i]);
+    r.py += mass * double(m.vy[i]);
+    r.lz += mass * (x * double(m.vy[i]) - y * double(m.vx[i])) + I * double(m.om[i]);
+  }
+  return r;
+}
+
+template <class Real>
+energy total_energy(const model<Real>& m, const Real* vx, const Real* vy, const Real* om) {
+  energy e;
+  const auto pc = m.coeffs();
+  const double V = m.D * m.D;
+  const auto s = m.state();
+  for (std::size_t i = 0; i < m.n; ++i) {
+    if (m.inv_m[i] != 0) {
+      e.kinetic += 0.5 / double(m.inv_m[i]) * (double(vx[i]) * vx[i] + double(vy[i]) * vy[i]);
+      e.kinetic += 0.5 / double(m.inv_i[i]) * double(om[i]) * om[i];
+    }
+    double acc = 0;
+    for (int k = 0; k < m.slots; ++k) {
+      const bond_d b = bond_at(m, i, k);
+      const std::size_t j = std::size_t(m.nbr[std::size_t(k) * m.stride + i]);
+      const double mub = 0.5 * (double(m.mu[i]) + double(m.mu[j]));
+      const double K = double(pc.k_normal) * mub * b.w * b.inv_r0 * b.inv_r0;
+      e.bond += 0.25 * K * (b.ex * b.ex + b.ey * b.ey);  // each bond is seen twice
+      acc += b.w * (b.ex * b.rx + b.ey * b.ry) / std::hypot(b.rx, b.ry) * b.inv_r0;
+    }
+    (void)s;
+    if (m.lam[i] > 0) {
+      const double p = -double(m.lam[i]) * (dim / m.n0) * acc;
+      e.pressure += V * p * p / (2 * double(m.lam[i]));
+    }
+  }
+  return e;
+}
+
+template <class Real>
+void virial_stress(const model<Real>& m, double* sxx, double* syy, double* sxy) {
+  const auto pc = m.coeffs();
+  const double V = m.D * m.D;
+  for (std::size_t i = 0; i < m.n; ++i) {
+    double a = 0, b2 = 0, c = 0;
+    for (int k = 0; k < m.slots; ++k) {
+      const bond_d b = bond_at(m, i, k);
+      const std::size_t j = std::size_t(m.nbr[std::size_t(k) * m.stride + i]);
+      const double mub = 0.5 * (double(m.mu[i]) + double(m.mu[j]));
+      const double K = double(pc.k_normal) * mub * b.w * b.inv_r0 * b.inv_r0;
+      const double kp = double(pc.k_pressure_force) * b.w * (double(m.p[i]) + double(m.p[j])) /
+                        (b.rx * b.rx + b.ry * b.ry);
+      const double fx = K * b.ex - kp * b.rx, fy = K * b.ey - kp * b.ry;
+      a += b.rx * fx;
+      b2 += b.ry * fy;
+      c += 0.5 * (b.rx * fy + b.ry * fx);
+    }
+    sxx[i] = a / (2 * V);
+    syy[i] = b2 / (2 * V);
+    sxy[i] = c / (2 * V);
+  }
+}
+
+template <class Real>
+std::uint64_t state_hash(const model<Real>& m) {
+  std::uint64_t h = 1469598103934665603ULL;
+  auto mix = [&h](const void* p, std::size_t bytes) {
+    const auto* c = static_cast<const unsigned char*>(p);
+    for (std::size_t k = 0; k < bytes; ++k) {
+      h ^= c[k];
+      h *= 1099511628211ULL;
+    }
+  };
+  const auto s = m.state();
+  for (std::size_t id = 0; id < m.n; ++id) {
+    const std::size_t i = std::size_t(m.index_of_id[id]);
+    for (const Real* a : {s.ux, s.uy, s.th, (const Real*)m.vx.data(), (const Real*)m.vy.data(),
+                          (const Real*)m.om.data()})
+      mix(&a[i], sizeof(Real));
+  }
+  return h;
+}
+
+#define MPSQUAKE_INST(R)                                                               \
+  template momentum total_momentum<R>(const model<R>&);                                \
+  template energy total_energy<R>(const model<R>&, const R*, const R*, const R*);      \
+  template void virial_stress<R>(const model<R>&, double*, double*, double*);          \
+  template std::uint64_t state_hash<R>(const model<R>&);
+MPSQUAKE_INST(float)
+MPSQUAKE_INST(double)
+#undef MPSQUAKE_INST
+
+}  // namespace mpsquake

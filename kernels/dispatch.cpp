@@ -1,0 +1,138 @@
+// kernels/dispatch.cpp: run-time choice of the kernel table.
+#include <array>
+#include <stdexcept>
+#include <string>
+
+#include "kernel_table.hpp"
+#if MPSQUAKE_HAVE_X86_SIMD
+#include <xsimd/config/xsimd_config.hpp>
+#include <xsimd/xsimd.hpp>
+#endif
+
+namespace mpsquake {
+
+std::string_view isa_name(isa i) {
+  switch (i) {
+    case isa::scalar: return "scalar";
+    case isa::sse2: return "sse2";
+    case isa::avx2: return "avx2";
+    case isa::avx512: return "avx512";
+  }
+  return "?";
+}
+
+bool isa_available(isa i) noexcept {
+#if MPSQUAKE_HAVE_X86_SIMD
+  const auto a = xsimd::available_architectures();
+  switch (i) {
+    case isa::scalar: return true;
+    case isa::sse2: return a.sse2;
+    case isa::avx2: return a.avx2 && a.fma3_avx2;
+    case isa::avx512: return a.avx512bw && a.avx512dq && a.avx512cd;
+  }
+  return false;
+#else
+  return i == isa::scalar;
+#endif
+}
+
+std::span<const isa> available_isas() noexcept {
+  static const auto list = [] {
+    struct list_t {
+      std::array<isa, 4> v{};
+      std::size_t n = 0;
+    } l;
+    for (isa i : {isa::scalar, isa::sse2, isa::avx2, isa::avx512})
+      if (isa_available(i)) l.v[l.n++] = i;
+    return l;
+  }();
+  return {list.v.data(), list.n};
+}
+
+isa best_isa() noexcept { return available_isas().back(); }
+
+isa parse_isa(std::string_view s) {
+  if (s == "best") return best_isa();
+  for (isa i : {isa::scalar, isa::sse2, isa::avx2, isa::avx512}) {
+    if (s == isa_name(i)) {
+      if (!isa_available(i))
+        throw std::invalid_argument("instruction set '" + std::string(s) +
+                                    "' is not available on this CPU or in this build");
+      return i;
+    }
+  }
+  throw std::invalid_argument("unknown instruction set '" + std::string(s) +
+                              "' (expected scalar, sse2, avx2, avx512 or best)");
+}
+
+namespace detail {
+template <class Real>
+const kernel_table<Real>& table_for(isa i) {
+  static const std::array<kernel_table<Real>, 4> tables = [] {
+    std::array<kernel_table<Real>, 4> t{};
+    t[0] = scalar_table<Real>();
+#if MPSQUAKE_HAVE_X86_SIMD
+    t[1] = sse2_table<Real>();
+    t[2] = avx2_table<Real>();
+    t[3] = avx512_table<Real>();
+#endif
+    return t;
+  }();
+  if (!isa_available(i))
+    throw std::invalid_argument("kernels for '" + std::string(isa_name(i)) + "' are not available");
+  return tables[static_cast<std::size_t>(i)];
+}
+}  // namespace detail
+
+template <class Real>
+void pressure_pass(isa i, const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                   const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
+                   std::size_t begin, std::size_t end) {
+  detail::table_for<Real>(i).pressure(nv, mv, s, pc, p, begin, end);
+}
+
+template <class Real>
+void force_pass(isa i, const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                const state_view<Real>& s, const pair_coeffs<Real>& pc, const Real* p,
+                const force_view<Real>& out, std::size_t begin, std::size_t end) {
+  detail::table_for<Real>(i).force(nv, mv, s, pc, p, out, begin, end);
+}
+
+template <class Real>
+void integrate_pass(isa i, const material_view<Real>& mv, const state_view<Real>& s,
+                    const force_view<Real>& f, const velocity_view<Real>& v,
+                    const state_out<Real>& o, const step_params<Real>& sp, std::size_t begin,
+                    std::size_t end) {
+  detail::table_for<Real>(i).integrate(mv, s, f, v, o, sp, begin, end);
+}
+
+template <class Real>
+void force_integrate_pass(isa i, const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                          const state_view<Real>& s, const pair_coeffs<Real>& pc, const Real* p,
+                          const velocity_view<Real>& v, const state_out<Real>& o,
+                          const step_params<Real>& sp, const force_view<Real>& store,
+                          std::size_t begin, std::size_t end) {
+  detail::table_for<Real>(i).force_integrate(nv, mv, s, pc, p, v, o, sp, store, begin, end);
+}
+
+#define MPSQUAKE_INSTANTIATE(R)                                                                  \
+  template void pressure_pass<R>(isa, const neighbour_view<R>&, const material_view<R>&,        \
+                                 const state_view<R>&, const pair_coeffs<R>&, R*, std::size_t,  \
+                                 std::size_t);                                                  \
+  template void force_pass<R>(isa, const neighbour_view<R>&, const material_view<R>&,           \
+                              const state_view<R>&, const pair_coeffs<R>&, const R*,            \
+                              const force_view<R>&, std::size_t, std::size_t);                  \
+  template void integrate_pass<R>(isa, const material_view<R>&, const state_view<R>&,           \
+                                  const force_view<R>&, const velocity_view<R>&,                \
+                                  const state_out<R>&, const step_params<R>&, std::size_t,      \
+                                  std::size_t);                                                 \
+  template void force_integrate_pass<R>(isa, const neighbour_view<R>&, const material_view<R>&, \
+                                        const state_view<R>&, const pair_coeffs<R>&, const R*,  \
+                                        const velocity_view<R>&, const state_out<R>&,           \
+                                        const step_params<R>&, const force_view<R>&,            \
+                                        std::size_t, std::size_t);
+MPSQUAKE_INSTANTIATE(float)
+MPSQUAKE_INSTANTIATE(double)
+#undef MPSQUAKE_INSTANTIATE
+
+}  // namespace mpsquake

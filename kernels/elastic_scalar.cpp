@@ -1,0 +1,161 @@
+// kernels/elastic_scalar.cpp: the scalar reference twins of the elastic
+// kernels. Plain loops, one particle at a time, in exactly the operation
+// order of elastic_simd.hpp (the build disables fma contraction), so the
+// SIMD kernels reproduce these results bit for bit except for sin/cos in the
+// integrator. Read this file first: it is the specification in code.
+#include <cmath>
+
+#include "kernel_table.hpp"
+
+namespace mpsquake::detail {
+namespace {
+
+// Bond kinematics of slot k of particle i (Eqs. 1-4), written so that the
+// same bond seen from j gives bitwise -u, -r and the same rr, w:
+//   r_ij = r0 + (u_j - u_i)
+//   theta_ij = (theta_i + theta_j) / 2; with a = sin(theta/4), b = cos(theta/4)
+//   sin(theta_ij/2) = a_i b_j + b_i a_j, cos(theta_ij/2) = b_i b_j - a_i a_j
+//   1 - cos(theta_ij) = 2 sin^2(theta_ij/2),  sin(theta_ij) = 2 sin cos (theta_ij/2)
+//   u_ij = r_ij - R(theta_ij) r0 = du + (1 - cos) r0 + sin J^T r0
+template <class Real>
+struct bond_kin {
+  Real ex, ey;  // u_ij, rigid rotation removed
+  Real rx, ry;  // r_ij
+  Real rr;      // |r_ij|^2
+  Real w;       // weight re/|r0| - 1
+  Real inv_r0;
+};
+
+template <class Real>
+inline bond_kin<Real> kinematics(const neighbour_view<Real>& nv, const state_view<Real>& s,
+                                 const pair_coeffs<Real>& pc, std::size_t i, std::size_t off,
+                                 std::size_t j) {
+  const Real two = 2;
+  const Real one = 1;
+  bond_kin<Real> b;
+  const Real dux = s.ux[j] - s.ux[i];
+  const Real duy = s.uy[j] - s.uy[i];
+  const Real sig = s.qs[i] * s.qc[j] + s.qc[i] * s.qs[j];
+  const Real gam = s.qc[i] * s.qc[j] - s.qs[i] * s.qs[j];
+  const Real h = two * (sig * sig);
+  const Real sn = two * (sig * gam);
+  const Real r0x = nv.r0x[off];
+  const Real r0y = nv.r0y[off];
+  b.rx = r0x + dux;
+  b.ry = r0y + duy;
+  b.ex = (dux + h * r0x) + sn * r0y;
+  b.ey = (duy - sn * r0x) + h * r0y;
+  b.rr = b.rx * b.rx + b.ry * b.ry;
+  b.inv_r0 = nv.inv_r0[off];
+  const Real w = pc.re * b.inv_r0 - one;
+  b.w = w > Real(0) ? w : Real(0);  // Eq. 10; padding slots sit just outside re
+  return b;
+}
+
+template <class Real>
+void pressure(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+              const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
+              std::size_t begin, std::size_t end) {
+  for (std::size_t i = begin; i < end; ++i) {
+    Real acc = 0;
+    for (int k = 0; k < nv.slots; ++k) {
+      const std::size_t off = std::size_t(k) * nv.stride + i;
+      const std::size_t j = std::size_t(nv.j[off]);
+      const bond_kin<Real> b = kinematics(nv, s, pc, i, off, j);
+      const Real c = (b.ex * b.rx + b.ey * b.ry) / std::sqrt(b.rr);  // c_ij (Eq. 5)
+      acc = acc + (b.w * c) * b.inv_r0;
+    }
+    p[i] = -(mv.lam[i] * pc.k_pressure) * acc;  // Eq. 13
+  }
+}
+
+// Restoring force and torque of particle i (Eqs. 8, 9, 12, 16 as in the spec).
+template <class Real>
+inline void pair_sum(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                     const state_view<Real>& s, const pair_coeffs<Real>& pc, const Real* p,
+                     std::size_t i, Real& fx, Real& fy, Real& tq) {
+  const Real half = Real(0.5);
+  fx = 0;
+  fy = 0;
+  tq = 0;
+  for (int k = 0; k < nv.slots; ++k) {
+    const std::size_t off = std::size_t(k) * nv.stride + i;
+    const std::size_t j = std::size_t(nv.j[off]);
+    const bond_kin<Real> b = kinematics(nv, s, pc, i, off, j);
+    const Real mub = (mv.mu[i] + mv.mu[j]) * half;
+    const Real kn = ((pc.k_normal * mub) * b.w) * (b.inv_r0 * b.inv_r0);
+    const Real kp = ((pc.k_pressure_force * b.w) * (p[i] + p[j])) / b.rr;
+    fx = fx + (kn * b.ex - kp * b.rx);
+    fy = fy + (kn * b.ey - kp * b.ry);
+    tq = tq + (half * kn) * (b.rx * b.ey - b.ry * b.ex);
+  }
+}
+
+template <class Real>
+void force(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+           const state_view<Real>& s, const pair_coeffs<Real>& pc, const Real* p,
+           const force_view<Real>& out, std::size_t begin, std::size_t end) {
+  for (std::size_t i = begin; i < end; ++i) {
+    Real fx, fy, tq;
+    pair_sum(nv, mv, s, pc, p, i, fx, fy, tq);
+    out.fx[i] = fx;
+    out.fy[i] = fy;
+    out.tq[i] = tq;
+  }
+}
+
+// Leapfrog: v_{n+1/2} = v_{n-1/2} + dt f_n / m;  u_{n+1} = u_n + dt v_{n+1/2}.
+template <class Real>
+inline void advance(const material_view<Real>& mv, const state_view<Real>& s,
+                    const velocity_view<Real>& v, const state_out<Real>& o,
+                    const step_params<Real>& sp, std::size_t i, Real fx, Real fy, Real tq) {
+  const Real quarter = Real(0.25);
+  const Real vx = v.vx[i] + sp.dt * (fx * mv.inv_m[i]);
+  const Real vy = v.vy[i] + sp.dt * (fy * mv.inv_m[i]);
+  const Real om = v.om[i] + sp.dt * (tq * mv.inv_i[i]);
+  v.vx[i] = vx;
+  v.vy[i] = vy;
+  v.om[i] = om;
+  o.ux[i] = s.ux[i] + sp.dt * vx;
+  o.uy[i] = s.uy[i] + sp.dt * vy;
+  const Real th = s.th[i] + sp.dt * om;
+  o.th[i] = th;
+  o.qs[i] = std::sin(th * quarter);
+  o.qc[i] = std::cos(th * quarter);
+}
+
+template <class Real>
+void integrate(const material_view<Real>& mv, const state_view<Real>& s, const force_view<Real>& f,
+               const velocity_view<Real>& v, const state_out<Real>& o, const step_params<Real>& sp,
+               std::size_t begin, std::size_t end) {
+  for (std::size_t i = begin; i < end; ++i) advance(mv, s, v, o, sp, i, f.fx[i], f.fy[i], f.tq[i]);
+}
+
+template <class Real>
+void force_integrate(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                     const state_view<Real>& s, const pair_coeffs<Real>& pc, const Real* p,
+                     const velocity_view<Real>& v, const state_out<Real>& o,
+                     const step_params<Real>& sp, const force_view<Real>& store,
+                     std::size_t begin, std::size_t end) {
+  for (std::size_t i = begin; i < end; ++i) {
+    Real fx, fy, tq;
+    pair_sum(nv, mv, s, pc, p, i, fx, fy, tq);
+    if (store.fx) {
+      store.fx[i] = fx;
+      store.fy[i] = fy;
+      store.tq[i] = tq;
+    }
+    advance(mv, s, v, o, sp, i, fx, fy, tq);
+  }
+}
+
+}  // namespace
+
+template <class Real>
+kernel_table<Real> scalar_table() {
+  return {&pressure<Real>, &force<Real>, &integrate<Real>, &force_integrate<Real>};
+}
+template kernel_table<float> scalar_table<float>();
+template kernel_table<double> scalar_table<double>();
+
+}  // namespace mpsquake::detail

@@ -1,0 +1,48 @@
+// kernels/executor.cpp: the serial and oneTBB executors.
+#include "mpsquake/executor.hpp"
+
+#include <algorithm>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
+
+namespace mpsquake {
+
+void serial_executor::parallel_for(std::size_t n, std::size_t grain, range_fn body) {
+  grain = std::max<std::size_t>(grain, 1);
+  for (std::size_t b = 0; b < n; b += grain) body(b, std::min(n, b + grain));
+}
+
+struct tbb_executor::impl {
+  tbb::task_arena arena;
+  unsigned threads;
+};
+
+tbb_executor::tbb_executor(unsigned threads) : impl_(std::make_unique<impl>()) {
+  const int t = threads == 0 ? tbb::this_task_arena::max_concurrency() : int(threads);
+  impl_->arena.initialize(t);
+  impl_->threads = unsigned(t);
+}
+tbb_executor::~tbb_executor() = default;
+unsigned tbb_executor::concurrency() const noexcept { return impl_->threads; }
+
+void tbb_executor::parallel_for(std::size_t n, std::size_t grain, range_fn body) {
+  grain = std::max<std::size_t>(grain, 1);
+  const std::size_t chunks = (n + grain - 1) / grain;
+  auto run = [&] {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, chunks, 1),
+        [&](const tbb::blocked_range<std::size_t>& r) {
+          body(r.begin() * grain, std::min(n, r.end() * grain));
+        },
+        tbb::static_partitioner{});
+  };
+  impl_->arena.execute(run);  // runs in place when called from inside the arena
+}
+
+void tbb_executor::run_impl(range_fn f) {
+  impl_->arena.execute([&] { f(0, 0); });
+}
+
+}  // namespace mpsquake

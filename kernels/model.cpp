@@ -1,0 +1,457 @@
+// kernels/model.cpp: lattice generation, bonds within re, Morton order.
+#include "mpsquake/model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace mpsquake {
+
+namespace {
+constexpr double standard_gravity = 9.81;  // m/s2, as the shared cases convert unit weight
+
+[[noreturn]] void bad(const std::string& field, const std::string& what) {
+  throw std::invalid_argument(field + ": " + what);
+}
+}  // namespace
+
+material material::from_engineering(std::string name, double gamma, double G, double nu) {
+  if (!(gamma > 0)) bad("material '" + name + "'.unit_weight", "expected > 0 kN/m3");
+  if (!(G > 0)) bad("material '" + name + "'.shear_modulus", "expected > 0 MPa");
+  if (!(nu > -1 && nu < 0.5)) bad("material '" + name + "'.poisson", "expected -1 < nu < 0.5");
+  material m;
+  m.name = std::move(name);
+  m.rho = gamma * 1e3 / standard_gravity;
+  m.mu = G * 1e6;
+  m.lambda = 2 * m.mu * nu / (1 - 2 * nu);
+  return m;
+}
+double material::vp() const { return std::sqrt((lambda + 2 * mu) / rho); }
+double material::vs() const { return std::sqrt(mu / rho); }
+double material::poisson() const { return lambda / (2 * (lambda + mu)); }
+
+bool polygon::contains(point2 p) const {
+  const std::size_t nv = vertices.size();
+  if (nv < 3) return false;
+  bool inside = false;
+  for (std::size_t a = 0, b = nv - 1; a < nv; b = a++) {
+    const point2 A = vertices[a], B = vertices[b];
+    // on the edge (within round-off of the lattice coordinates): inside
+    const double cross = (B.x - A.x) * (p.y - A.y) - (B.y - A.y) * (p.x - A.x);
+    const double len = std::hypot(B.x - A.x, B.y - A.y);
+    if (std::abs(cross) <= 1e-9 * len * (1 + std::abs(p.x) + std::abs(p.y)) &&
+        p.x >= std::min(A.x, B.x) - 1e-9 && p.x <= std::max(A.x, B.x) + 1e-9 &&
+        p.y >= std::min(A.y, B.y) - 1e-9 && p.y <= std::max(A.y, B.y) + 1e-9)
+      return true;
+    if ((A.y > p.y) != (B.y > p.y)) {
+      const double xc = A.x + (p.y - A.y) * (B.x - A.x) / (B.y - A.y);
+      if (p.x < xc) inside = !inside;
+    }
+  }
+  return inside;
+}
+
+polygon polygon::rectangle(double x0, double y0, double x1, double y1) {
+  return polygon{{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}};
+}
+
+double lattice_n0(double q) {
+  double s = 0;
+  const int r = int(std::ceil(q)) + 1;
+  for (int a = -r; a <= r; ++a)
+    for (int b = -r; b <= r; ++b) {
+      const double d = std::hypot(double(a), double(b));
+      if (d > 0 && d < q) s += q / d - 1;
+    }
+  return s;
+}
+
+int lattice_neighbours(double q) {
+  int c = 0;
+  const int r = int(std::ceil(q)) + 1;
+  for (int a = -r; a <= r; ++a)
+    for (int b = -r; b <= r; ++b) {
+      const double d = std::hypot(double(a), double(b));
+      if (d > 0 && d < q) ++c;
+    }
+  return c;
+}
+
+std::uint64_t morton_key(std::uint32_t ix, std::uint32_t iy) noexcept {
+  auto spread = [](std::uint64_t v) {
+    v &= 0xffffffffULL;
+    v = (v | (v << 16)) & 0x0000ffff0000ffffULL;
+    v = (v | (v << 8)) & 0x00ff00ff00ff00ffULL;
+    v = (v | (v << 4)) & 0x0f0f0f0f0f0f0f0fULL;
+    v = (v | (v << 2)) & 0x3333333333333333ULL;
+    v = (v | (v << 1)) & 0x5555555555555555ULL;
+    return v;
+  };
+  return spread(ix) | (spread(iy) << 1);
+}
+
+// ---------------------------------------------------------------- model
+
+template <class Real>
+pair_coeffs<Real> model<Real>::coeffs() const {
+  const double V = D * D;
+  return {Real(re), Real(V * 4 * dim / n0), Real(dim / n0), Real(V * dim / n0)};
+}
+template <class Real>
+neighbour_view<Real> model<Real>::neighbours() const {
+  return {stride, slots, nbr.data(), r0x.data(), r0y.data(), inv_r0.data()};
+}
+template <class Real>
+material_view<Real> model<Real>::material_data() const {
+  return {mu.data(), lam.data(), inv_m.data(), inv_i.data()};
+}
+template <class Real>
+state_view<Real> model<Real>::state() const {
+  return {ux[cur].data(), uy[cur].data(), th[cur].data(), qs[cur].data(), qc[cur].data()};
+}
+template <class Real>
+state_out<Real> model<Real>::next_state() {
+  const int o = cur ^ 1;
+  return {ux[o].data(), uy[o].data(), th[o].data(), qs[o].data(), qc[o].data()};
+}
+template <class Real>
+velocity_view<Real> model<Real>::velocities() {
+  return {vx.data(), vy.data(), om.data()};
+}
+template <class Real>
+force_view<Real> model<Real>::forces() {
+  return {fx.data(), fy.data(), tq.data()};
+}
+template <class Real>
+void model<Real>::fix(std::size_t i) {
+  inv_m[i] = 0;
+  inv_i[i] = 0;
+}
+template <class Real>
+void model<Real>::set_displacement(std::size_t i, double a, double b, double t) {
+  ux[cur][i] = Real(a);
+  uy[cur][i] = Real(b);
+  th[cur][i] = Real(t);
+  qs[cur][i] = Real(std::sin(double(Real(t)) * 0.25));
+  qc[cur][i] = Real(std::cos(double(Real(t)) * 0.25));
+}
+template <class Real>
+std::size_t model<Real>::bond_count() const {
+  std::size_t s = 0;
+  for (std::size_t i = 0; i < n; ++i) s += std::size_t(nbonds[i]);
+  return s / 2;
+}
+
+namespace {
+template <class V>
+void permute(V& a, std::span<const std::int32_t> perm, std::size_t n) {
+  V b = a;
+  for (std::size_t k = 0; k < n; ++k) b[k] = a[std::size_t(perm[k])];
+  a.swap(b);
+}
+}  // namespace
+
+template <class Real>
+void model<Real>::reorder(std::span<const std::int32_t> perm) {
+  if (perm.size() != n) throw std::invalid_argument("reorder: permutation has the wrong size");
+  std::vector<std::int32_t> inv(n, -1);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto o = std::size_t(perm[k]);
+    if (o >= n || inv[o] != -1) throw std::invalid_argument("reorder: not a permutation");
+    inv[o] = std::int32_t(k);
+  }
+  permute(x0, perm, n);
+  permute(y0, perm, n);
+  permute(id, perm, n);
+  permute(mat, perm, n);
+  permute(nbonds, perm, n);
+  for (auto* a : {&inv_m, &inv_i, &mu, &lam, &vx, &vy, &om, &p, &fx, &fy, &tq}) permute(*a, perm, n);
+  for (int b = 0; b < 2; ++b)
+    for (auto* a : {&ux[b], &uy[b], &th[b], &qs[b], &qc[b]}) permute(*a, perm, n);
+  // neighbour rows move with their particle; indices are remapped
+  auto nbr2 = nbr;
+  auto r0x2 = r0x, r0y2 = r0y, ir2 = inv_r0;
+  for (int k = 0; k < slots; ++k)
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t dst = std::size_t(k) * stride + i;
+      const std::size_t src = std::size_t(k) * stride + std::size_t(perm[i]);
+      nbr2[dst] = index_t<Real>(inv[std::size_t(nbr[src])]);
+      r0x2[dst] = r0x[src];
+      r0y2[dst] = r0y[src];
+      ir2[dst] = inv_r0[src];
+    }
+  nbr.swap(nbr2);
+  r0x.swap(r0x2);
+  r0y.swap(r0y2);
+  inv_r0.swap(ir2);
+  for (std::size_t k = 0; k < n; ++k) index_of_id[std::size_t(id[k])] = std::int32_t(k);
+}
+
+template <class Real>
+void model<Real>::morton_sort(double cell) {
+  if (n == 0) return;
+  const double xmin = *std::min_element(x0.begin(), x0.begin() + long(n));
+  const double ymin = *std::min_element(y0.begin(), y0.begin() + long(n));
+  struct key_t {
+    std::uint64_t key;
+    double y, x;
+    std::int32_t i;
+  };
+  std::vector<key_t> keys(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto cx = std::uint32_t(std::floor((x0[i] - xmin) / cell));
+    const auto cy = std::uint32_t(std::floor((y0[i] - ymin) / cell));
+    keys[i] = {morton_key(cx, cy), y0[i], x0[i], std::int32_t(i)};
+  }
+  std::sort(keys.begin(), keys.end(), [](const key_t& a, const key_t& b) {
+    if (a.key != b.key) return a.key < b.key;
+    if (a.y != b.y) return a.y < b.y;
+    return a.x < b.x;
+  });
+  std::vector<std::int32_t> perm(n);
+  for (std::size_t k = 0; k < n; ++k) perm[k] = keys[k].i;
+  reorder(perm);
+}
+
+// ------------------------------------------------------------- building
+
+template <class Real>
+model<Real> build_from_points(std::span<const point2> pts, std::span<const int> mi,
+                              std::vector<material> mats, double D, double q, double px,
+                              double py, double cell_over_D) {
+  if (!(D > 0)) bad("lattice.D", "expected a spacing > 0 m");
+  if (!(q > 1 && q < 8)) bad("lattice.re", "expected 1 < re/D < 8");
+  if (pts.size() != mi.size()) bad("points", "one material index per point expected");
+  if (pts.empty()) bad("domain", "no lattice point lies inside the domain");
+  if (mats.empty()) bad("materials", "at least one material expected");
+  for (std::size_t k = 0; k < mats.size(); ++k) {
+    const material& m = mats[k];
+    if (!(m.rho > 0) || !(m.mu > 0) || !(m.lambda > -m.mu))
+      bad("materials[" + std::to_string(k) + "] '" + m.name + "'",
+          "expected rho > 0, mu > 0, lambda > -mu");
+  }
+  if (pts.size() >= std::size_t(INT32_MAX)) bad("domain", "too many particles");
+  const double re = q * D;
+  if ((px > 0 && px < 3 * re) || (py > 0 && py < 3 * re))
+    bad("period", "a periodic length must be at least 3 re");
+
+  model<Real> m;
+  m.n = pts.size();
+  m.stride = pad_count(m.n);
+  m.D = D;
+  m.re = re;
+  m.n0 = lattice_n0(q);
+  m.materials = std::move(mats);
+  const std::size_t S = m.stride;
+
+  // cell grid of size >= re; periodic directions get a whole number of cells
+  double xmin = pts[0].x, xmax = pts[0].x, ymin = pts[0].y, ymax = pts[0].y;
+  for (auto p : pts) {
+    xmin = std::min(xmin, p.x);
+    xmax = std::max(xmax, p.x);
+    ymin = std::min(ymin, p.y);
+    ymax = std::max(ymax, p.y);
+  }
+  const long ncx = px > 0 ? long(std::floor(px / re)) : long((xmax - xmin) / re) + 1;
+  const long ncy = py > 0 ? long(std::floor(py / re)) : long((ymax - ymin) / re) + 1;
+  const double cx = px > 0 ? px / double(ncx) : re;
+  const double cy = py > 0 ? py / double(ncy) : re;
+  auto cell_of = [&](point2 p, long& ix, long& iy) {
+    ix = long(std::floor((p.x - xmin) / cx));
+    iy = long(std::floor((p.y - ymin) / cy));
+    if (px > 0) ix = ((ix % ncx) + ncx) % ncx;
+    if (py > 0) iy = ((iy % ncy) + ncy) % ncy;
+    ix = std::clamp(ix, 0L, ncx - 1);
+    iy = std::clamp(iy, 0L, ncy - 1);
+  };
+  std::vector<std::vector<std::int32_t>> cells(std::size_t(ncx * ncy));
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    long ix, iy;
+    cell_of(pts[i], ix, iy);
+    cells[std::size_t(iy * ncx + ix)].push_back(std::int32_t(i));
+  }
+  struct nb {
+    std::int32_t j;
+    double dx, dy;
+  };
+  std::vector<std::vector<nb>> adj(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    long ix, iy;
+    cell_of(pts[i], ix, iy);
+    for (long ddy = -1; ddy <= 1; ++ddy)
+      for (long ddx = -1; ddx <= 1; ++ddx) {
+        long jx = ix + ddx, jy = iy + ddy;
+        if (px > 0) jx = ((jx % ncx) + ncx) % ncx;
+        if (py > 0) jy = ((jy % ncy) + ncy) % ncy;
+        if (jx < 0 || jy < 0 || jx >= ncx || jy >= ncy) continue;
+        for (std::int32_t j : cells[std::size_t(jy * ncx + jx)]) {
+          if (std::size_t(j) == i) continue;
+          double dx = pts[std::size_t(j)].x - pts[i].x;
+          double dy = pts[std::size_t(j)].y - pts[i].y;
+          if (px > 0) dx -= px * std::round(dx / px);
+          if (py > 0) dy -= py * std::round(dy / py);
+          if (dx * dx + dy * dy < re * re) adj[i].push_back({j, dx, dy});
+        }
+      }
+    std::sort(adj[i].begin(), adj[i].end(), [](const nb& a, const nb& b) { return a.j < b.j; });
+    adj[i].erase(std::unique(adj[i].begin(), adj[i].end(),
+                             [](const nb& a, const nb& b) { return a.j == b.j; }),
+                 adj[i].end());
+  }
+  std::size_t maxdeg = 0;
+  for (auto& a : adj) maxdeg = std::max(maxdeg, a.size());
+  m.slots = int(maxdeg);
+
+  auto zeros = [S](auto& a) { a.assign(S, 0); };
+  zeros(m.x0);
+  zeros(m.y0);
+  zeros(m.mat);
+  zeros(m.nbonds);
+  m.id.resize(S);
+  std::iota(m.id.begin(), m.id.end(), 0);
+  m.index_of_id.resize(m.n);
+  std::iota(m.index_of_id.begin(), m.index_of_id.end(), 0);
+  for (auto* a : {&m.inv_m, &m.inv_i, &m.mu, &m.lam, &m.vx, &m.vy, &m.om, &m.p, &m.fx, &m.fy, &m.tq})
+    zeros(*a);
+  for (int b = 0; b < 2; ++b) {
+    for (auto* a : {&m.ux[b], &m.uy[b], &m.th[b], &m.qs[b]}) zeros(*a);
+    m.qc[b].assign(S, Real(1));
+  }
+  const std::size_t T = S * std::size_t(m.slots);
+  m.nbr.resize(T);
+  m.r0x.resize(T);
+  m.r0y.resize(T);
+  m.inv_r0.resize(T);
+  // padding slot: itself, |r0| = re, and an inv_r0 just below 1/re so that the
+  // clamped weight max(re inv_r0 - 1, 0) is exactly zero.
+  const Real pad_inv = Real(1 / re) * Real(1 - 1e-3);
+  for (std::size_t i = 0; i < S; ++i)
+    for (int k = 0; k < m.slots; ++k) {
+      const std::size_t off = std::size_t(k) * S + i;
+      m.nbr[off] = index_t<Real>(i);
+      m.r0x[off] = Real(re);
+      m.r0y[off] = 0;
+      m.inv_r0[off] = pad_inv;
+    }
+  const double V = D * D;
+  for (std::size_t i = 0; i < m.n; ++i) {
+    const int k = mi[i];
+    if (k < 0 || std::size_t(k) >= m.materials.size())
+      bad("points[" + std::to_string(i) + "]", "material index out of range");
+    const material& mt = m.materials[std::size_t(k)];
+    m.x0[i] = pts[i].x;
+    m.y0[i] = pts[i].y;
+    m.mat[i] = k;
+    m.inv_m[i] = Real(1 / (mt.rho * V));
+    m.inv_i[i] = Real(6 / (mt.rho * V * V));
+    m.mu[i] = Real(mt.mu);
+    m.lam[i] = Real(mt.lambda);
+    m.nbonds[i] = std::int32_t(adj[i].size());
+    for (std::size_t k2 = 0; k2 < adj[i].size(); ++k2) {
+      const std::size_t off = k2 * S + i;
+      const nb& b = adj[i][k2];
+      m.nbr[off] = index_t<Real>(b.j);
+      // X_j - X_i in double, then rounded: the mirrored slot holds the exact negation
+      m.r0x[off] = Real(b.dx);
+      m.r0y[off] = Real(b.dy);
+      // |r0| from the double vector, symmetric in (i, j) bitwise
+      m.inv_r0[off] = Real(1 / std::hypot(b.dx, b.dy));
+    }
+  }
+  m.morton_sort((cell_over_D > 0 ? cell_over_D : q) * D);
+  return m;
+}
+
+template <class Real>
+model<Real> build_lattice(const lattice_spec& s) {
+  if (!(s.D > 0)) bad("lattice.D", "expected a spacing > 0 m");
+  if (s.domain.vertices.size() < 3) bad("domain", "a polygon of at least 3 vertices expected");
+  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+  for (auto v : s.domain.vertices) {
+    xmin = std::min(xmin, v.x);
+    xmax = std::max(xmax, v.x);
+    ymin = std::min(ymin, v.y);
+    ymax = std::max(ymax, v.y);
+  }
+  for (std::size_t r = 0; r < s.regions.size(); ++r)
+    if (s.regions[r].material < 0 || std::size_t(s.regions[r].material) >= s.materials.size())
+      bad("regions[" + std::to_string(r) + "].material", "index out of range");
+  if (s.default_material < 0 || std::size_t(s.default_material) >= s.materials.size())
+    bad("default_material", "index out of range");
+  std::vector<point2> pts;
+  std::vector<int> mi;
+  const long i0 = long(std::floor(xmin / s.D)) - 1, i1 = long(std::ceil(xmax / s.D)) + 1;
+  const long j0 = long(std::floor(ymin / s.D)) - 1, j1 = long(std::ceil(ymax / s.D)) + 1;
+  for (long j = j0; j <= j1; ++j)
+    for (long i = i0; i <= i1; ++i) {
+      const point2 p{s.D / 2 + double(i) * s.D, s.D / 2 + double(j) * s.D};
+      if (!s.domain.contains(p)) continue;
+      int k = s.default_material;
+      for (const region& r : s.regions)
+        if (r.shape.contains(p)) k = r.material;
+      pts.push_back(p);
+      mi.push_back(k);
+    }
+  return build_from_points<Real>(pts, mi, s.materials, s.D, s.re_over_D, s.period_x, s.period_y,
+                                 s.cell_over_D);
+}
+
+template <class To, class From>
+model<To> convert(const model<From>& a) {
+  model<To> b;
+  b.n = a.n;
+  b.stride = a.stride;
+  b.slots = a.slots;
+  b.D = a.D;
+  b.re = a.re;
+  b.n0 = a.n0;
+  b.materials = a.materials;
+  b.x0 = a.x0;
+  b.y0 = a.y0;
+  b.id = a.id;
+  b.mat = a.mat;
+  b.nbonds = a.nbonds;
+  b.index_of_id = a.index_of_id;
+  b.cur = a.cur;
+  auto cv = [](const auto& src, auto& dst) { dst.assign(src.begin(), src.end()); };
+  cv(a.inv_m, b.inv_m);
+  cv(a.inv_i, b.inv_i);
+  cv(a.mu, b.mu);
+  cv(a.lam, b.lam);
+  for (int k = 0; k < 2; ++k) {
+    cv(a.ux[k], b.ux[k]);
+    cv(a.uy[k], b.uy[k]);
+    cv(a.th[k], b.th[k]);
+    cv(a.qs[k], b.qs[k]);
+    cv(a.qc[k], b.qc[k]);
+  }
+  for (auto [s, d] : {std::pair{&a.vx, &b.vx}, {&a.vy, &b.vy}, {&a.om, &b.om}, {&a.p, &b.p},
+                      {&a.fx, &b.fx}, {&a.fy, &b.fy}, {&a.tq, &b.tq}})
+    cv(*s, *d);
+  b.nbr.resize(a.nbr.size());
+  for (std::size_t k = 0; k < a.nbr.size(); ++k) b.nbr[k] = index_t<To>(a.nbr[k]);
+  cv(a.r0x, b.r0x);
+  cv(a.r0y, b.r0y);
+  cv(a.inv_r0, b.inv_r0);
+  return b;
+}
+
+template class model<float>;
+template class model<double>;
+template model<float> build_lattice<float>(const lattice_spec&);
+template model<double> build_lattice<double>(const lattice_spec&);
+template model<float> build_from_points<float>(std::span<const point2>, std::span<const int>,
+                                               std::vector<material>, double, double, double,
+                                               double, double);
+template model<double> build_from_points<double>(std::span<const point2>, std::span<const int>,
+                                                 std::vector<material>, double, double, double,
+                                                 double, double);
+template model<double> convert<double, float>(const model<float>&);
+template model<float> convert<float, double>(const model<double>&);
+template model<double> convert<double, double>(const model<double>&);
+template model<float> convert<float, float>(const model<float>&);
+
+}  // namespace mpsquake

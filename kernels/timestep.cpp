@@ -1,0 +1,147 @@
+// kernels/timestep.cpp: Lanczos estimate of the highest natural frequency.
+#include "mpsquake/timestep.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+namespace mpsquake {
+
+std::string dt_estimate::report() const {
+  std::ostringstream o;
+  o.precision(6);
+  o << "stable step: omega_max = " << omega_max << " rad/s, dt_limit = " << dt_limit
+    << " s (2/omega_max x " << safety << ", " << iterations << " Lanczos steps); closed form: "
+    << "rotation " << dt_rotation << " s";
+  if (dt_translation > 0) o << ", translation " << dt_translation << " s";
+  return o.str();
+}
+
+void check_time_step(double dt, const dt_estimate& est, const std::string& what) {
+  if (!(dt > 0) || !std::isfinite(dt)) {
+    std::ostringstream o;
+    o << what << ": " << dt << " s is not a positive time step";
+    throw std::invalid_argument(o.str());
+  }
+  if (dt > est.dt_limit) {
+    std::ostringstream o;
+    o.precision(6);
+    o << what << ": " << dt << " s is above the stable limit " << est.dt_limit << " s ("
+      << dt / est.dt_limit << " of it; " << est.report() << ")";
+    throw std::invalid_argument(o.str());
+  }
+}
+
+template <class Real>
+dt_estimate estimate_stable_dt(const model<Real>& src, const dt_options& opt) {
+  model<double> m = convert<double>(src);
+  const std::size_t n = m.n, S = m.stride;
+  const isa k = best_isa();
+  const auto pc = m.coeffs();
+  // base state and scratch
+  const int c = m.cur;
+  std::vector<double> u0x(m.ux[c].begin(), m.ux[c].end()), u0y(m.uy[c].begin(), m.uy[c].end()),
+      t0(m.th[c].begin(), m.th[c].end());
+  std::vector<double> sm(3 * n);  // M^-1/2 per dof
+  for (std::size_t i = 0; i < n; ++i) {
+    sm[3 * i] = sm[3 * i + 1] = std::sqrt(m.inv_m[i]);
+    sm[3 * i + 2] = std::sqrt(m.inv_i[i]);
+  }
+  avector<double> fxp(S), fyp(S), tqp(S), fxm(S), fym(S), tqm(S);
+  auto forces_at = [&](const std::vector<double>& y, double eps, avector<double>& fx,
+                       avector<double>& fy, avector<double>& tq) {
+    for (std::size_t i = 0; i < n; ++i)
+      m.set_displacement(i, u0x[i] + eps * y[3 * i], u0y[i] + eps * y[3 * i + 1],
+                         t0[i] + eps * y[3 * i + 2]);
+    pressure_pass<double>(k, m.neighbours(), m.material_data(), m.state(), pc, m.p.data(), 0, S);
+    force_pass<double>(k, m.neighbours(), m.material_data(), m.state(), pc, m.p.data(),
+                       {fx.data(), fy.data(), tq.data()}, 0, S);
+  };
+  std::vector<double> y(3 * n);
+  auto apply = [&](const std::vector<double>& x, std::vector<double>& out) {
+    double ymax = 0;
+    for (std::size_t d = 0; d < 3 * n; ++d) {
+      y[d] = sm[d] * x[d];
+      ymax = std::max(ymax, std::abs(y[d]));
+    }
+    out.assign(3 * n, 0);
+    if (ymax == 0) return;
+    const double eps = 1e-7 * m.D / ymax;
+    forces_at(y, eps, fxp, fyp, tqp);
+    forces_at(y, -eps, fxm, fym, tqm);
+    for (std::size_t i = 0; i < n; ++i) {
+      out[3 * i] = -sm[3 * i] * (fxp[i] - fxm[i]) / (2 * eps);
+      out[3 * i + 1] = -sm[3 * i + 1] * (fyp[i] - fym[i]) / (2 * eps);
+      out[3 * i + 2] = -sm[3 * i + 2] * (tqp[i] - tqm[i]) / (2 * eps);
+    }
+  };
+  std::mt19937_64 rng(opt.seed);
+  std::uniform_real_distribution<double> U(-1, 1);
+  std::vector<double> v(3 * n), vprev(3 * n, 0), w(3 * n);
+  double nrm = 0;
+  for (auto& a : v) {
+    a = U(rng);
+    nrm += a * a;
+  }
+  for (auto& a : v) a /= std::sqrt(nrm);
+  std::vector<double> alpha, beta;
+  double top = 0, top_prev = -1;
+  int it = 0, calm = 0;
+  for (; it < opt.max_iterations; ++it) {
+    apply(v, w);
+    double a = 0;
+    for (std::size_t d = 0; d < 3 * n; ++d) a += w[d] * v[d];
+    const double bprev = beta.empty() ? 0 : beta.back();
+    double b = 0;
+    for (std::size_t d = 0; d < 3 * n; ++d) {
+      w[d] -= a * v[d] + bprev * vprev[d];
+      b += w[d] * w[d];
+    }
+    b = std::sqrt(b);
+    alpha.push_back(a);
+    const int kk = int(alpha.size());
+    Eigen::VectorXd diag(kk), sub(std::max(kk - 1, 1));
+    for (int q = 0; q < kk; ++q) diag[q] = alpha[std::size_t(q)];
+    for (int q = 0; q + 1 < kk; ++q) sub[q] = beta[std::size_t(q)];
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es;
+    es.computeFromTridiagonal(diag, sub.head(std::max(kk - 1, 0)), Eigen::EigenvaluesOnly);
+    top = es.eigenvalues().maxCoeff();
+    if (top_prev > 0 && std::abs(top - top_prev) < opt.tolerance * top) {
+      if (++calm >= 3) {
+        ++it;
+        break;
+      }
+    } else {
+      calm = 0;
+    }
+    top_prev = top;
+    if (b < 1e-300) {
+      ++it;
+      break;
+    }
+    beta.push_back(b);
+    vprev.swap(v);
+    for (std::size_t d = 0; d < 3 * n; ++d) v[d] = w[d] / b;
+  }
+  dt_estimate e;
+  e.omega_max = std::sqrt(std::max(top, 0.0));
+  e.safety = opt.safety;
+  e.dt_limit = e.omega_max > 0 ? opt.safety * 2 / e.omega_max : 0;
+  e.iterations = it;
+  double vs = 0, vp = 0;
+  for (const material& mt : m.materials) {
+    vs = std::max(vs, mt.vs());
+    vp = std::max(vp, mt.vp());
+  }
+  e.dt_rotation = 2 * m.D / (std::sqrt(24.0) * vs);
+  if (std::abs(m.re / m.D - 2.1) < 1e-9) e.dt_translation = m.D / vp;
+  return e;
+}
+
+template dt_estimate estimate_stable_dt<float>(const model<float>&, const dt_options&);
+template dt_estimate estimate_stable_dt<double>(const model<double>&, const dt_options&);
+
+}  // namespace mpsquake
