@@ -1,5 +1,7 @@
 // kernels/dispatch.cpp: run-time choice of the kernel table.
 #include <array>
+#include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -49,7 +51,22 @@ std::span<const isa> available_isas() noexcept {
   return {list.v.data(), list.n};
 }
 
-isa best_isa() noexcept { return available_isas().back(); }
+// The widest set, capped by the environment variable MPSQUAKE_ISA (scalar,
+// sse2, avx2, avx512) so that a whole program or test suite can be run on a
+// narrower path without rebuilding.
+isa best_isa() noexcept {
+  static const isa best = [] {
+    isa b = available_isas().back();
+    if (const char* env = std::getenv("MPSQUAKE_ISA")) {
+      for (isa i : {isa::scalar, isa::sse2, isa::avx2, isa::avx512})
+        if (std::string_view(env) == isa_name(i) && isa_available(i)) return i;
+      std::fprintf(stderr, "mpsquake: MPSQUAKE_ISA='%s' is not an available instruction set; using %s\n",
+                   env, std::string(isa_name(b)).c_str());
+    }
+    return b;
+  }();
+  return best;
+}
 
 isa parse_isa(std::string_view s) {
   if (s == "best") return best_isa();
