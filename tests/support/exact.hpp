@@ -16,7 +16,7 @@
 //
 // ---------------------------------------------------------------------------
 // 2. Rayleigh surface wave (Lord Rayleigh 1885; Achenbach 1973 sec. 5.11;
-//    Graff, "Wave Motion in Elastic Solids" 1975 sec. 6.3)
+//    Graff, "Wave Motion in Elastic Solids" 1975 ch. 6)
 // ---------------------------------------------------------------------------
 //   With xi = c_R / Vs and kk = Vs / Vp, the Rayleigh equation is
 //       (2 - xi^2)^2 = 4 sqrt(1 - kk^2 xi^2) sqrt(1 - xi^2),
@@ -26,7 +26,7 @@
 //   Check value: nu = 1/4 (lambda = mu) gives the closed form
 //   xi^2 = 2 - 2/sqrt(3), xi = 0.9194016...
 //
-//   Eigenfunction (derived here; same as Achenbach eq. 5.99 up to notation).
+//   Eigenfunction (derived here; equivalent to Achenbach ch. 5 up to notation).
 //   Coordinates: x horizontal, y up, free surface y = 0, solid y <= 0,
 //   depth z = -y >= 0.  Potentials, with time factor cos(omega t),
 //       u = grad(phi) + curl(psi e)  (written in (x, z), z down):
