@@ -1,0 +1,7 @@
+add_executable(mpsquake_host_solver host_solver.cpp)
+mpsquake_target_defaults(mpsquake_host_solver)
+target_link_libraries(mpsquake_host_solver PRIVATE mpsquake_sim)
+if(MPSQUAKE_BUILD_TESTS)
+  add_test(NAME example_host_solver COMMAND mpsquake_host_solver)
+  set_tests_properties(example_host_solver PROPERTIES LABELS "unit")
+endif()

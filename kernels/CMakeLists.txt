@@ -35,7 +35,7 @@ if(MPSQUAKE_SIMD AND _x86)
   # drags in a link to xtl, which Debian ships without a library).
   get_target_property(_xsimd_inc xsimd INTERFACE_INCLUDE_DIRECTORIES)
   target_include_directories(mpsquake_kernels SYSTEM PRIVATE ${_xsimd_inc})
-  set_source_files_properties(elastic_avx512.cpp PROPERTIES COMPILE_OPTIONS "${_isa_flags_avx512};-Wno-maybe-uninitialized")
+  set_source_files_properties(elastic_avx512.cpp PROPERTIES COMPILE_OPTIONS "${_isa_flags_avx512};-Wno-maybe-uninitialized;-Wno-uninitialized")
   target_compile_definitions(mpsquake_kernels PRIVATE MPSQUAKE_HAVE_X86_SIMD=1)
 else()
   target_compile_definitions(mpsquake_kernels PRIVATE MPSQUAKE_HAVE_X86_SIMD=0)

@@ -1,11 +1,12 @@
 // kernels/elastic_scalar.cpp: the scalar reference twins of the elastic
 // kernels. Plain loops, one particle at a time, in exactly the operation
-// order of elastic_simd.hpp (the build disables fma contraction), so the
-// SIMD kernels reproduce these results bit for bit except for sin/cos in the
-// integrator. Read this file first: it is the specification in code.
+// order of elastic_simd.hpp (the build disables fma contraction; sin/cos come
+// from sincos.hpp for both), so the SIMD kernels reproduce these results bit
+// for bit. Read this file first: it is the specification in code.
 #include <cmath>
 
 #include "kernel_table.hpp"
+#include "sincos.hpp"
 
 namespace mpsquake::detail {
 namespace {
@@ -120,8 +121,10 @@ inline void advance(const material_view<Real>& mv, const state_view<Real>& s,
   o.uy[i] = s.uy[i] + sp.dt * vy;
   const Real th = s.th[i] + sp.dt * om;
   o.th[i] = th;
-  o.qs[i] = std::sin(th * quarter);
-  o.qc[i] = std::cos(th * quarter);
+  Real sq, cq;
+  sincos_scalar(th * quarter, sq, cq);  // lane-independent, as in the SIMD twin
+  o.qs[i] = sq;
+  o.qc[i] = cq;
 }
 
 template <class Real>

@@ -12,8 +12,8 @@
 // particles have inv_m = inv_i = 0 and never move.
 //
 // The operation order matches elastic_scalar.cpp one for one (Eqs. 1-16, see
-// there); with fma contraction off, pressure and force equal the scalar twin
-// bitwise. The integrator's sin/cos is xsimd's, within 1-2 ulp of libm's.
+// there); with fma contraction off and the lane-independent sin/cos of
+// sincos.hpp, every kernel equals the scalar twin bit for bit.
 //
 // Included by exactly one translation unit per instruction set, each compiled
 // with that set's flags; every function is a template on the architecture,
@@ -23,6 +23,7 @@
 #include <xsimd/xsimd.hpp>
 
 #include "kernel_table.hpp"
+#include "sincos.hpp"
 
 namespace mpsquake::detail {
 
@@ -140,9 +141,12 @@ struct elastic_simd {
     (B::load_aligned(s.uy + i) + dt * vy).store_aligned(o.uy + i);
     const B th = B::load_aligned(s.th + i) + dt * om;
     th.store_aligned(o.th + i);
-    const auto sc = xsimd::sincos(th * quarter);
-    sc.first.store_aligned(o.qs + i);
-    sc.second.store_aligned(o.qc + i);
+    B sq, cq;
+    sincos_generic<Real, B>(
+        th * quarter, sq, cq, [](const B& x) { return xsimd::nearbyint(x); },
+        [](const auto& cnd, const B& a, const B& b) { return xsimd::select(cnd, a, b); });
+    sq.store_aligned(o.qs + i);
+    cq.store_aligned(o.qc + i);
   }
 
   static void integrate(const material_view<Real>& mv, const state_view<Real>& s,

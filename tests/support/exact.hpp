@@ -15,7 +15,7 @@
 //   Solids" (1973), ch. 4.
 //
 // ---------------------------------------------------------------------------
-// 2. Rayleigh surface wave (Lord Rayleigh 1885; Achenbach 1973 sec. 5.11;
+// 2. Rayleigh surface wave (Lord Rayleigh 1885; Achenbach 1973 ch. 5;
 //    Graff, "Wave Motion in Elastic Solids" 1975 ch. 6)
 // ---------------------------------------------------------------------------
 //   With xi = c_R / Vs and kk = Vs / Vp, the Rayleigh equation is

@@ -190,8 +190,8 @@ TEST_CASE("exact: Rayleigh eigenfunction", "[exact][rayleigh]") {
   // nu = 1/4: classic H/V ratio 0.681 at the surface, U sign change at
   // z = ln((2 - xi^2)/(2 q s/k^2)) / (q - s) = 0.1925 wavelength.
   {
-    const double mu = 1.0, lam = 1.0, rho = 1.0, k = 1.0;
-    const auto m = ex::rayleigh_mode::make(lam, mu, rho, k);
+    const double k = 1.0;
+    const auto m = ex::rayleigh_mode::make(1.0, 1.0, 1.0, k);  // lambda = mu
     CHECK(m.at_depth(0.0).U == Approx(0.6812).margin(2e-4));
     const double x2 = m.xi * m.xi;
     const double z0 =
