@@ -40,7 +40,10 @@
 //       u_y(x, y, t) = W(z) cos(k x) cos(omega t)        (y up, u_y = -u_z)
 //       W(z) = [ 2 e^{-s z} - (2 - xi^2) e^{-q z} ] / xi^2,            W(0) = 1
 //       U(z) = [ (2 - xi^2) e^{-q z} - 2 (q/k)(s/k) e^{-s z} ] / ((q/k) xi^2)
-//   U(0)/W(0) = 0.681 for nu = 1/4 (the classic H/V ratio; retrograde motion).
+//   U(0)/W(0) = 0.681 for nu = 1/4 (the classic H/V amplitude ratio).
+//   The standing wave moves particles along straight lines; the travelling
+//   wave u_x = U sin(kx - wt), u_y = W cos(kx - wt) (retrograde ellipse at the
+//   surface) is displacement(x, y, t) + displacement(x - pi/(2k), y, t - pi/(2w)).
 //   Since c < Vs < Vp we have 0 < s < q, so U and W decay at least like
 //   e^{-s z} with depth; W does not change sign, U changes sign once (at
 //   z = 0.19 wavelengths for nu = 1/4; the horizontal motion reverses).

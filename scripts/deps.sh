@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages mpsquake needs, only those missing.
+set -euo pipefail
+pkgs=(g++ cmake make libtbb-dev libeigen3-dev libxsimd-dev libhdf5-dev catch2 libbenchmark-dev
+      libtomlplusplus-dev libcli11-dev python3-numpy python3-matplotlib)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "deps: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "deps: all present"
+fi
