@@ -1,0 +1,15 @@
+# A downstream project using mpsquake either as an installed package
+# (-DUSE_FIND_PACKAGE=ON, CMAKE_PREFIX_PATH pointing at the install) or as a
+# subdirectory (-DMPSQUAKE_SOURCE=/path/to/mpsquake).
+cmake_minimum_required(VERSION 3.25)
+project(mpsquake_consumer LANGUAGES CXX)
+option(USE_FIND_PACKAGE "find_package(mpsquake) instead of add_subdirectory" ON)
+if(USE_FIND_PACKAGE)
+  find_package(mpsquake 0.1 REQUIRED)
+else()
+  add_subdirectory(${MPSQUAKE_SOURCE} mpsquake)
+endif()
+add_executable(consumer consumer.cpp)
+target_compile_features(consumer PRIVATE cxx_std_20)
+# the kernels alone, without the simulation layer
+target_link_libraries(consumer PRIVATE mpsquake::kernels)
