@@ -2,9 +2,9 @@
 // and calls the mpsquake kernels through the public API only.
 //
 // It builds a small bar of particles by hand (its own neighbour search), fills
-// the views with pointers into its own vectors, runs the pressure and fused
-// force/integrate kernels on two std::threads of its own (an executor it
-// implements), and compares the end state with the library's own solver on
+// the views with pointers into its own vectors, runs the bond pass and the
+// pressure-force/integrate pass on two std::threads of its own (an executor
+// it implements), and compares the end state with the library's own solver on
 // the same lattice: they must agree bit for bit.
 #include <mpsquake/kernels.hpp>
 #include <mpsquake/model.hpp>
@@ -92,6 +92,7 @@ int main() {
 
   // --- state: two buffers, initial bending velocity
   avec<Real> ux[2], uy[2], th[2], qs[2], qc[2], vx(S, 0), vy(S, 0), om(S, 0), p(S, 0);
+  avec<Real> fx(S, 0), fy(S, 0), tq(S, 0);
   for (int b = 0; b < 2; ++b) {
     ux[b].assign(S, 0);
     uy[b].assign(S, 0);
@@ -118,12 +119,14 @@ int main() {
                                         qs[cur].data(), qc[cur].data()};
     const mpsquake::state_out<Real> so{ux[cur ^ 1].data(), uy[cur ^ 1].data(), th[cur ^ 1].data(),
                                        qs[cur ^ 1].data(), qc[cur ^ 1].data()};
+    const mpsquake::force_view<Real> f{fx.data(), fy.data(), tq.data()};
+    // pass 1: pressure and elastic pair force/torque; pass 2: pressure force + leapfrog
     ex.parallel_for(S, 64, [&](std::size_t b, std::size_t e) {
-      mpsquake::pressure_pass<Real>(k, nv, mv, sv, pc, p.data(), b, e);
+      mpsquake::bond_pass<Real>(k, nv, mv, sv, pc, p.data(), f, b, e);
     });
     ex.parallel_for(S, 64, [&](std::size_t b, std::size_t e) {
-      mpsquake::force_integrate_pass<Real>(k, nv, mv, sv, pc, p.data(), {vx.data(), vy.data(), om.data()},
-                                           so, sp, {}, b, e);
+      mpsquake::pressure_force_integrate_pass<Real>(k, nv, mv, sv, pc, p.data(), f,
+                                                    {vx.data(), vy.data(), om.data()}, so, sp, f, b, e);
     });
     cur ^= 1;
   }
@@ -136,7 +139,8 @@ int main() {
   std::vector<int> mi(n, 0);
   for (std::size_t i = 0; i < n; ++i) pts[i] = {X[i], Y[i]};
   mpsquake::material mat{"bar", rho, mu, lam};
-  auto m = mpsquake::build_from_points<Real>(pts, mi, {mat}, D, q);
+  // general layout: the same slot order (by neighbour index) as the host table
+  auto m = mpsquake::build_from_points<Real>(pts, mi, {mat}, D, q, 0, 0, 0, false);
   for (std::size_t i = 0; i < m.n; ++i) {
     if (m.x0[i] < D) m.fix(i);
     else m.vy[i] = Real(0.01 * m.x0[i] / (nx * D));

@@ -28,6 +28,7 @@ bond_d bond_at(const model<Real>& m, std::size_t i, int k) {
   b.ey = duy - sn * r0x + h * r0y;
   b.inv_r0 = m.inv_r0[off];
   b.w = std::max(m.re * b.inv_r0 - 1, 0.0);
+  if (j == i || (m.tiled && m.present[j] == 0)) b.w = 0;  // missing neighbour or hole
   return b;
 }
 }  // namespace
@@ -112,7 +113,7 @@ std::uint64_t state_hash(const model<Real>& m) {
     }
   };
   const auto s = m.state();
-  for (std::size_t id = 0; id < m.n; ++id) {
+  for (std::size_t id = 0; id < m.index_of_id.size(); ++id) {
     const std::size_t i = std::size_t(m.index_of_id[id]);
     for (const Real* a : {s.ux, s.uy, s.th, (const Real*)m.vx.data(), (const Real*)m.vy.data(),
                           (const Real*)m.om.data()})

@@ -29,10 +29,12 @@ struct bond_kin {
 
 template <class Real>
 inline bond_kin<Real> kinematics(const neighbour_view<Real>& nv, const state_view<Real>& s,
-                                 const pair_coeffs<Real>& pc, std::size_t i, std::size_t off,
+                                 const pair_coeffs<Real>& pc, std::size_t i, int k,
                                  std::size_t j) {
   const Real two = 2;
   const Real one = 1;
+  const std::size_t off = std::size_t(k) * nv.stride + i;
+  const bool lattice = nv.lattice_r0x != nullptr;
   bond_kin<Real> b;
   const Real dux = s.ux[j] - s.ux[i];
   const Real duy = s.uy[j] - s.uy[i];
@@ -40,16 +42,18 @@ inline bond_kin<Real> kinematics(const neighbour_view<Real>& nv, const state_vie
   const Real gam = s.qc[i] * s.qc[j] - s.qs[i] * s.qs[j];
   const Real h = two * (sig * sig);
   const Real sn = two * (sig * gam);
-  const Real r0x = nv.r0x[off];
-  const Real r0y = nv.r0y[off];
+  const Real r0x = lattice ? nv.lattice_r0x[k] : nv.r0x[off];
+  const Real r0y = lattice ? nv.lattice_r0y[k] : nv.r0y[off];
   b.rx = r0x + dux;
   b.ry = r0y + duy;
   b.ex = (dux + h * r0x) + sn * r0y;
   b.ey = (duy - sn * r0x) + h * r0y;
   b.rr = b.rx * b.rx + b.ry * b.ry;
-  b.inv_r0 = nv.inv_r0[off];
+  b.inv_r0 = lattice ? nv.lattice_inv_r0[k] : nv.inv_r0[off];
   const Real w = pc.re * b.inv_r0 - one;
-  b.w = w > Real(0) ? w : Real(0);  // Eq. 10; padding slots sit just outside re
+  b.w = w > Real(0) ? w : Real(0);  // Eq. 10; general padding slots sit just outside re
+  if (lattice && j == i) b.w = Real(0);  // lattice layout: a missing neighbour
+  if (nv.present) b.w = b.w * nv.present[j];  // tiled model: a hole
   return b;
 }
 
@@ -60,13 +64,12 @@ void pressure(const neighbour_view<Real>& nv, const material_view<Real>& mv,
   for (std::size_t i = begin; i < end; ++i) {
     Real acc = 0;
     for (int k = 0; k < nv.slots; ++k) {
-      const std::size_t off = std::size_t(k) * nv.stride + i;
-      const std::size_t j = std::size_t(nv.j[off]);
-      const bond_kin<Real> b = kinematics(nv, s, pc, i, off, j);
+      const std::size_t j = std::size_t(nv.j[std::size_t(k) * nv.stride + i]);
+      const bond_kin<Real> b = kinematics(nv, s, pc, i, k, j);
       const Real c = (b.ex * b.rx + b.ey * b.ry) / std::sqrt(b.rr);  // c_ij (Eq. 5)
       acc = acc + (b.w * c) * b.inv_r0;
     }
-    p[i] = -(mv.lam[i] * pc.k_pressure) * acc;  // Eq. 13
+    p[i] = (Real(0) - mv.lam[i] * pc.k_pressure) * acc;  // Eq. 13; 0 - x as xsimd negates
   }
 }
 
@@ -80,9 +83,8 @@ inline void pair_sum(const neighbour_view<Real>& nv, const material_view<Real>& 
   fy = 0;
   tq = 0;
   for (int k = 0; k < nv.slots; ++k) {
-    const std::size_t off = std::size_t(k) * nv.stride + i;
-    const std::size_t j = std::size_t(nv.j[off]);
-    const bond_kin<Real> b = kinematics(nv, s, pc, i, off, j);
+    const std::size_t j = std::size_t(nv.j[std::size_t(k) * nv.stride + i]);
+    const bond_kin<Real> b = kinematics(nv, s, pc, i, k, j);
     const Real mub = (mv.mu[i] + mv.mu[j]) * half;
     const Real kn = ((pc.k_normal * mub) * b.w) * (b.inv_r0 * b.inv_r0);
     const Real kp = ((pc.k_pressure_force * b.w) * (p[i] + p[j])) / b.rr;
@@ -152,11 +154,76 @@ void force_integrate(const neighbour_view<Real>& nv, const material_view<Real>& 
   }
 }
 
+// The solver's split: pass 1 forms the pressure and the elastic pair force
+// and torque from one evaluation of the bond kinematics; pass 2 adds the
+// pressure force, which needs the neighbours' p (only r_ij, no rotation).
+template <class Real>
+void bond(const neighbour_view<Real>& nv, const material_view<Real>& mv, const state_view<Real>& s,
+          const pair_coeffs<Real>& pc, Real* p, const force_view<Real>& f, std::size_t begin,
+          std::size_t end) {
+  const Real half = Real(0.5);
+  for (std::size_t i = begin; i < end; ++i) {
+    Real acc = 0, fx = 0, fy = 0, tq = 0;
+    for (int k = 0; k < nv.slots; ++k) {
+      const std::size_t j = std::size_t(nv.j[std::size_t(k) * nv.stride + i]);
+      const bond_kin<Real> b = kinematics(nv, s, pc, i, k, j);
+      const Real c = (b.ex * b.rx + b.ey * b.ry) / std::sqrt(b.rr);
+      acc = acc + (b.w * c) * b.inv_r0;
+      const Real mub = (mv.mu[i] + mv.mu[j]) * half;
+      const Real kn = ((pc.k_normal * mub) * b.w) * (b.inv_r0 * b.inv_r0);
+      fx = fx + kn * b.ex;
+      fy = fy + kn * b.ey;
+      tq = tq + (half * kn) * (b.rx * b.ey - b.ry * b.ex);
+    }
+    p[i] = (Real(0) - mv.lam[i] * pc.k_pressure) * acc;
+    f.fx[i] = fx;
+    f.fy[i] = fy;
+    f.tq[i] = tq;
+  }
+}
+
+template <class Real>
+void pressure_integrate(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                        const state_view<Real>& s, const pair_coeffs<Real>& pc, const Real* p,
+                        const force_view<Real>& f, const velocity_view<Real>& v,
+                        const state_out<Real>& o, const step_params<Real>& sp,
+                        const force_view<Real>& store, std::size_t begin, std::size_t end) {
+  const bool lattice = nv.lattice_r0x != nullptr;
+  for (std::size_t i = begin; i < end; ++i) {
+    Real fx = f.fx[i], fy = f.fy[i];
+    const Real tq = f.tq[i];
+    for (int k = 0; k < nv.slots; ++k) {
+      const std::size_t off = std::size_t(k) * nv.stride + i;
+      const std::size_t j = std::size_t(nv.j[off]);
+      const Real r0x = lattice ? nv.lattice_r0x[k] : nv.r0x[off];
+      const Real r0y = lattice ? nv.lattice_r0y[k] : nv.r0y[off];
+      const Real inv_r0 = lattice ? nv.lattice_inv_r0[k] : nv.inv_r0[off];
+      const Real rx = r0x + (s.ux[j] - s.ux[i]);
+      const Real ry = r0y + (s.uy[j] - s.uy[i]);
+      const Real rr = rx * rx + ry * ry;
+      const Real w0 = pc.re * inv_r0 - Real(1);
+      Real w = w0 > Real(0) ? w0 : Real(0);
+      if (lattice && j == i) w = Real(0);
+      if (nv.present) w = w * nv.present[j];
+      const Real kp = ((pc.k_pressure_force * w) * (p[i] + p[j])) / rr;
+      fx = fx - kp * rx;
+      fy = fy - kp * ry;
+    }
+    if (store.fx) {
+      store.fx[i] = fx;
+      store.fy[i] = fy;
+      store.tq[i] = tq;
+    }
+    advance(mv, s, v, o, sp, i, fx, fy, tq);
+  }
+}
+
 }  // namespace
 
 template <class Real>
 kernel_table<Real> scalar_table() {
-  return {&pressure<Real>, &force<Real>, &integrate<Real>, &force_integrate<Real>};
+  return {&pressure<Real>,        &force<Real>, &integrate<Real>, &force_integrate<Real>,
+          &bond<Real>, &pressure_integrate<Real>};
 }
 template kernel_table<float> scalar_table<float>();
 template kernel_table<double> scalar_table<double>();

@@ -25,6 +25,12 @@
 #include "kernel_table.hpp"
 #include "sincos.hpp"
 
+#if defined(__GNUC__)
+#define MPSQUAKE_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define MPSQUAKE_ALWAYS_INLINE inline
+#endif
+
 namespace mpsquake::detail {
 
 template <class Real, class Arch>
@@ -40,94 +46,139 @@ struct elastic_simd {
   struct kin {
     B ex, ey, rx, ry, rr, w, inv_r0;
     I j;
+    std::ptrdiff_t j0;  // >= 0: neighbours are j0 .. j0 + W - 1 (contiguous), else gathered
   };
 
-  static inline own load_own(const state_view<Real>& s, std::size_t i) {
+  // neighbour data of slot k: one contiguous load when the run table says the
+  // lanes' neighbours are consecutive, else a gather
+  MPSQUAKE_ALWAYS_INLINE static B fetch(const Real* a, const kin& b) {
+    return b.j0 >= 0 ? B::load_unaligned(a + b.j0) : B::gather(a, b.j);
+  }
+
+  MPSQUAKE_ALWAYS_INLINE static own load_own(const state_view<Real>& s, std::size_t i) {
     return {B::load_aligned(s.ux + i), B::load_aligned(s.uy + i), B::load_aligned(s.qs + i),
             B::load_aligned(s.qc + i)};
   }
 
-  static inline kin kinematics(const neighbour_view<Real>& nv, const state_view<Real>& s,
-                               const own& o, const B& re, std::size_t off) {
+  template <bool Lattice>
+  MPSQUAKE_ALWAYS_INLINE static kin kinematics(const neighbour_view<Real>& nv, const state_view<Real>& s,
+                               const own& o, const B& re, int k, std::size_t i,
+                               const I& self) {
     const B two(Real(2));
     const B one(Real(1));
+    const std::size_t off = std::size_t(k) * nv.stride + i;
     kin b;
-    b.j = I::load_aligned(nv.j + off);
-    const B dux = B::gather(s.ux, b.j) - o.ux;
-    const B duy = B::gather(s.uy, b.j) - o.uy;
-    const B qsj = B::gather(s.qs, b.j);
-    const B qcj = B::gather(s.qc, b.j);
+    b.j0 = -1;
+    if (nv.runs) {
+      const std::int32_t r = nv.runs[(i / max_lanes) * std::size_t(nv.slots) + std::size_t(k)];
+      if (r >= 0) b.j0 = std::ptrdiff_t(r) + std::ptrdiff_t(i % max_lanes);
+    }
+    if (b.j0 < 0) b.j = I::load_aligned(nv.j + off);
+    const B dux = fetch(s.ux, b) - o.ux;
+    const B duy = fetch(s.uy, b) - o.uy;
+    const B qsj = fetch(s.qs, b);
+    const B qcj = fetch(s.qc, b);
     const B sig = o.qs * qcj + o.qc * qsj;
     const B gam = o.qc * qcj - o.qs * qsj;
     const B h = two * (sig * sig);
     const B sn = two * (sig * gam);
-    const B r0x = B::load_aligned(nv.r0x + off);
-    const B r0y = B::load_aligned(nv.r0y + off);
+    B r0x, r0y;
+    if constexpr (Lattice) {
+      r0x = B(nv.lattice_r0x[k]);
+      r0y = B(nv.lattice_r0y[k]);
+      b.inv_r0 = B(nv.lattice_inv_r0[k]);
+    } else {
+      r0x = B::load_aligned(nv.r0x + off);
+      r0y = B::load_aligned(nv.r0y + off);
+      b.inv_r0 = B::load_aligned(nv.inv_r0 + off);
+    }
     b.rx = r0x + dux;
     b.ry = r0y + duy;
     b.ex = (dux + h * r0x) + sn * r0y;
     b.ey = (duy - sn * r0x) + h * r0y;
     b.rr = b.rx * b.rx + b.ry * b.ry;
-    b.inv_r0 = B::load_aligned(nv.inv_r0 + off);
     b.w = xsimd::max(re * b.inv_r0 - one, B(Real(0)));
+    if constexpr (Lattice) {
+      // a slot that points at its own particle is a missing neighbour: w = 0
+      // (a contiguous run never does)
+      if (b.j0 < 0) {
+        const I keep = xsimd::select(b.j == self, I(index_t<Real>(0)), I(index_t<Real>(-1)));
+        b.w = b.w & xsimd::bitwise_cast<B>(keep);
+      }
+    }
+    if (nv.present) b.w = b.w * fetch(nv.present, b);  // tiled model: holes weigh 0
     return b;
   }
 
-  static void pressure(const neighbour_view<Real>& nv, const material_view<Real>& mv,
-                       const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
-                       std::size_t begin, std::size_t end) {
+  MPSQUAKE_ALWAYS_INLINE static I lane_iota() {
+    alignas(64) index_t<Real> v[W];
+    for (std::size_t l = 0; l < W; ++l) v[l] = index_t<Real>(l);
+    return I::load_aligned(v);
+  }
+
+  template <bool L>
+  static void pressure_t(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                         const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
+                         std::size_t begin, std::size_t end) {
     const B re(pc.re);
     const B kp(pc.k_pressure);
+    const I iota = lane_iota();
     for (std::size_t i = begin; i < end; i += W) {
       const own o = load_own(s, i);
+      const I self = I(index_t<Real>(i)) + iota;  // lattice layout: own index per lane
       B acc(Real(0));
       for (int k = 0; k < nv.slots; ++k) {
-        const kin b = kinematics(nv, s, o, re, std::size_t(k) * nv.stride + i);
+        const kin b = kinematics<L>(nv, s, o, re, k, i, self);
         const B c = (b.ex * b.rx + b.ey * b.ry) / xsimd::sqrt(b.rr);
         acc = acc + (b.w * c) * b.inv_r0;
       }
-      const B pi = -(B::load_aligned(mv.lam + i) * kp) * acc;
+      const B pi = (B(Real(0)) - B::load_aligned(mv.lam + i) * kp) * acc;
       pi.store_aligned(p + i);
     }
   }
 
-  static inline void pair_sum(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+  template <bool L>
+  MPSQUAKE_ALWAYS_INLINE static void pair_sum(const neighbour_view<Real>& nv, const material_view<Real>& mv,
                               const state_view<Real>& s, const pair_coeffs<Real>& pc,
-                              const Real* p, std::size_t i, B& fx, B& fy, B& tq) {
+                              const Real* p, std::size_t i, const I& iota, B& fx, B& fy,
+                              B& tq) {
     const B re(pc.re);
     const B half(Real(0.5));
     const B kn0(pc.k_normal);
     const B kpf(pc.k_pressure_force);
     const own o = load_own(s, i);
+    const I self = I(index_t<Real>(i)) + iota;
     const B mui = B::load_aligned(mv.mu + i);
     const B pi = B::load_aligned(p + i);
     fx = B(Real(0));
     fy = B(Real(0));
     tq = B(Real(0));
     for (int k = 0; k < nv.slots; ++k) {
-      const kin b = kinematics(nv, s, o, re, std::size_t(k) * nv.stride + i);
-      const B mub = (mui + B::gather(mv.mu, b.j)) * half;
+      const kin b = kinematics<L>(nv, s, o, re, k, i, self);
+      const B mub = (mui + fetch(mv.mu, b)) * half;
       const B kn = ((kn0 * mub) * b.w) * (b.inv_r0 * b.inv_r0);
-      const B kp = ((kpf * b.w) * (pi + B::gather(p, b.j))) / b.rr;
+      const B kp = ((kpf * b.w) * (pi + fetch(p, b))) / b.rr;
       fx = fx + (kn * b.ex - kp * b.rx);
       fy = fy + (kn * b.ey - kp * b.ry);
       tq = tq + (half * kn) * (b.rx * b.ey - b.ry * b.ex);
     }
   }
 
-  static void force(const neighbour_view<Real>& nv, const material_view<Real>& mv,
-                    const state_view<Real>& s, const pair_coeffs<Real>& pc, const Real* p,
-                    const force_view<Real>& out, std::size_t begin, std::size_t end) {
+  template <bool L>
+  static void force_t(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                      const state_view<Real>& s, const pair_coeffs<Real>& pc, const Real* p,
+                      const force_view<Real>& out, std::size_t begin, std::size_t end) {
+    const I iota = lane_iota();
     for (std::size_t i = begin; i < end; i += W) {
       B fx, fy, tq;
-      pair_sum(nv, mv, s, pc, p, i, fx, fy, tq);
+      pair_sum<L>(nv, mv, s, pc, p, i, iota, fx, fy, tq);
       fx.store_aligned(out.fx + i);
       fy.store_aligned(out.fy + i);
       tq.store_aligned(out.tq + i);
     }
   }
 
-  static inline void advance(const material_view<Real>& mv, const state_view<Real>& s,
+  MPSQUAKE_ALWAYS_INLINE static void advance(const material_view<Real>& mv, const state_view<Real>& s,
                              const velocity_view<Real>& v, const state_out<Real>& o,
                              const B& dt, std::size_t i, const B& fx, const B& fy, const B& tq) {
     const B quarter(Real(0.25));
@@ -159,15 +210,18 @@ struct elastic_simd {
               B::load_aligned(f.tq + i));
   }
 
-  static void force_integrate(const neighbour_view<Real>& nv, const material_view<Real>& mv,
-                              const state_view<Real>& s, const pair_coeffs<Real>& pc,
-                              const Real* p, const velocity_view<Real>& v,
-                              const state_out<Real>& o, const step_params<Real>& sp,
-                              const force_view<Real>& store, std::size_t begin, std::size_t end) {
+  template <bool L>
+  static void force_integrate_t(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                                const state_view<Real>& s, const pair_coeffs<Real>& pc,
+                                const Real* p, const velocity_view<Real>& v,
+                                const state_out<Real>& o, const step_params<Real>& sp,
+                                const force_view<Real>& store, std::size_t begin,
+                                std::size_t end) {
     const B dt(sp.dt);
+    const I iota = lane_iota();
     for (std::size_t i = begin; i < end; i += W) {
       B fx, fy, tq;
-      pair_sum(nv, mv, s, pc, p, i, fx, fy, tq);
+      pair_sum<L>(nv, mv, s, pc, p, i, iota, fx, fy, tq);
       if (store.fx) {
         fx.store_aligned(store.fx + i);
         fy.store_aligned(store.fy + i);
@@ -177,8 +231,139 @@ struct elastic_simd {
     }
   }
 
+  // the layout is chosen once per call, outside the loops
+  static void pressure(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                       const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
+                       std::size_t b, std::size_t e) {
+    nv.lattice_r0x ? pressure_t<true>(nv, mv, s, pc, p, b, e) : pressure_t<false>(nv, mv, s, pc, p, b, e);
+  }
+  static void force(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                    const state_view<Real>& s, const pair_coeffs<Real>& pc, const Real* p,
+                    const force_view<Real>& out, std::size_t b, std::size_t e) {
+    nv.lattice_r0x ? force_t<true>(nv, mv, s, pc, p, out, b, e)
+                   : force_t<false>(nv, mv, s, pc, p, out, b, e);
+  }
+  static void force_integrate(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                              const state_view<Real>& s, const pair_coeffs<Real>& pc,
+                              const Real* p, const velocity_view<Real>& v,
+                              const state_out<Real>& o, const step_params<Real>& sp,
+                              const force_view<Real>& store, std::size_t b, std::size_t e) {
+    nv.lattice_r0x ? force_integrate_t<true>(nv, mv, s, pc, p, v, o, sp, store, b, e)
+                   : force_integrate_t<false>(nv, mv, s, pc, p, v, o, sp, store, b, e);
+  }
+
+  // ---- the solver's two-pass split (see kernels.hpp: bond_pass and
+  // pressure_force_integrate_pass)
+
+  template <bool L>
+  static void bond_t(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                     const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
+                     const force_view<Real>& f, std::size_t begin, std::size_t end) {
+    const B re(pc.re);
+    const B kp(pc.k_pressure);
+    const B half(Real(0.5));
+    const B kn0(pc.k_normal);
+    const I iota = lane_iota();
+    for (std::size_t i = begin; i < end; i += W) {
+      const own o = load_own(s, i);
+      const I self = I(index_t<Real>(i)) + iota;
+      const B mui = B::load_aligned(mv.mu + i);
+      B acc(Real(0)), fx(Real(0)), fy(Real(0)), tq(Real(0));
+      for (int k = 0; k < nv.slots; ++k) {
+        const kin b = kinematics<L>(nv, s, o, re, k, i, self);
+        const B c = (b.ex * b.rx + b.ey * b.ry) / xsimd::sqrt(b.rr);
+        acc = acc + (b.w * c) * b.inv_r0;
+        const B mub = (mui + fetch(mv.mu, b)) * half;
+        const B kn = ((kn0 * mub) * b.w) * (b.inv_r0 * b.inv_r0);
+        fx = fx + kn * b.ex;
+        fy = fy + kn * b.ey;
+        tq = tq + (half * kn) * (b.rx * b.ey - b.ry * b.ex);
+      }
+      ((B(Real(0)) - B::load_aligned(mv.lam + i) * kp) * acc).store_aligned(p + i);
+      fx.store_aligned(f.fx + i);
+      fy.store_aligned(f.fy + i);
+      tq.store_aligned(f.tq + i);
+    }
+  }
+
+  template <bool L>
+  static void pressure_integrate_t(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                                   const state_view<Real>& s, const pair_coeffs<Real>& pc,
+                                   const Real* p, const force_view<Real>& f,
+                                   const velocity_view<Real>& v, const state_out<Real>& o,
+                                   const step_params<Real>& sp, const force_view<Real>& store,
+                                   std::size_t begin, std::size_t end) {
+    const B re(pc.re);
+    const B one(Real(1));
+    const B kpf(pc.k_pressure_force);
+    const B dt(sp.dt);
+    const I iota = lane_iota();
+    for (std::size_t i = begin; i < end; i += W) {
+      const B uxi = B::load_aligned(s.ux + i), uyi = B::load_aligned(s.uy + i);
+      const B pi = B::load_aligned(p + i);
+      const I self = I(index_t<Real>(i)) + iota;
+      B fx = B::load_aligned(f.fx + i), fy = B::load_aligned(f.fy + i);
+      const B tq = B::load_aligned(f.tq + i);
+      for (int k = 0; k < nv.slots; ++k) {
+        const std::size_t off = std::size_t(k) * nv.stride + i;
+        kin b;  // only j, j0 are used here
+        b.j0 = -1;
+        if (nv.runs) {
+          const std::int32_t r = nv.runs[(i / max_lanes) * std::size_t(nv.slots) + std::size_t(k)];
+          if (r >= 0) b.j0 = std::ptrdiff_t(r) + std::ptrdiff_t(i % max_lanes);
+        }
+        if (b.j0 < 0) b.j = I::load_aligned(nv.j + off);
+        B r0x, r0y, inv_r0;
+        if constexpr (L) {
+          r0x = B(nv.lattice_r0x[k]);
+          r0y = B(nv.lattice_r0y[k]);
+          inv_r0 = B(nv.lattice_inv_r0[k]);
+        } else {
+          r0x = B::load_aligned(nv.r0x + off);
+          r0y = B::load_aligned(nv.r0y + off);
+          inv_r0 = B::load_aligned(nv.inv_r0 + off);
+        }
+        const B rx = r0x + (fetch(s.ux, b) - uxi);
+        const B ry = r0y + (fetch(s.uy, b) - uyi);
+        const B rr = rx * rx + ry * ry;
+        B w = xsimd::max(re * inv_r0 - one, B(Real(0)));
+        if constexpr (L) {
+          if (b.j0 < 0) {
+            const I keep = xsimd::select(b.j == self, I(index_t<Real>(0)), I(index_t<Real>(-1)));
+            w = w & xsimd::bitwise_cast<B>(keep);
+          }
+        }
+        if (nv.present) w = w * fetch(nv.present, b);
+        const B kp = ((kpf * w) * (pi + fetch(p, b))) / rr;
+        fx = fx - kp * rx;
+        fy = fy - kp * ry;
+      }
+      if (store.fx) {
+        fx.store_aligned(store.fx + i);
+        fy.store_aligned(store.fy + i);
+        tq.store_aligned(store.tq + i);
+      }
+      advance(mv, s, v, o, dt, i, fx, fy, tq);
+    }
+  }
+
+  static void bond(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                   const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
+                   const force_view<Real>& f, std::size_t b, std::size_t e) {
+    nv.lattice_r0x ? bond_t<true>(nv, mv, s, pc, p, f, b, e) : bond_t<false>(nv, mv, s, pc, p, f, b, e);
+  }
+  static void pressure_integrate(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                                 const state_view<Real>& s, const pair_coeffs<Real>& pc,
+                                 const Real* p, const force_view<Real>& f,
+                                 const velocity_view<Real>& v, const state_out<Real>& o,
+                                 const step_params<Real>& sp, const force_view<Real>& store,
+                                 std::size_t b, std::size_t e) {
+    nv.lattice_r0x ? pressure_integrate_t<true>(nv, mv, s, pc, p, f, v, o, sp, store, b, e)
+                   : pressure_integrate_t<false>(nv, mv, s, pc, p, f, v, o, sp, store, b, e);
+  }
+
   static kernel_table<Real> table() {
-    return {&pressure, &force, &integrate, &force_integrate};
+    return {&pressure, &force, &integrate, &force_integrate, &bond, &pressure_integrate};
   }
 };
 

@@ -101,8 +101,37 @@ pair_coeffs<Real> model<Real>::coeffs() const {
   return {Real(re), Real(V * 4 * dim / n0), Real(dim / n0), Real(V * dim / n0)};
 }
 template <class Real>
-neighbour_view<Real> model<Real>::neighbours() const {
+neighbour_view<Real> model<Real>::neighbours_general() const {
   return {stride, slots, nbr.data(), r0x.data(), r0y.data(), inv_r0.data()};
+}
+template <class Real>
+neighbour_view<Real> model<Real>::neighbours() const {
+  neighbour_view<Real> v = neighbours_general();
+  if (lattice_layout) {
+    v.lattice_r0x = lat_r0x.data();
+    v.lattice_r0y = lat_r0y.data();
+    v.lattice_inv_r0 = lat_inv_r0.data();
+  }
+  if (tiled) {
+    v.present = present.data();
+    v.runs = runs.data();
+  }
+  return v;
+}
+
+template <class Real>
+void model<Real>::compute_runs() {
+  const std::size_t groups = stride / max_lanes;
+  runs.assign(groups * std::size_t(slots), -1);
+  for (std::size_t g = 0; g < groups; ++g)
+    for (int k = 0; k < slots; ++k) {
+      const std::size_t off = std::size_t(k) * stride + g * max_lanes;
+      const auto j0 = std::int64_t(nbr[off]);
+      bool run = j0 != std::int64_t(g * max_lanes) && j0 >= 0 &&
+                 std::size_t(j0) + max_lanes <= stride;
+      for (std::size_t l = 1; run && l < max_lanes; ++l) run = std::int64_t(nbr[off + l]) == j0 + std::int64_t(l);
+      if (run) runs[g * std::size_t(slots) + std::size_t(k)] = std::int32_t(j0);
+    }
 }
 template <class Real>
 material_view<Real> model<Real>::material_data() const {
@@ -168,7 +197,8 @@ void model<Real>::reorder(std::span<const std::int32_t> perm) {
   permute(id, perm, n);
   permute(mat, perm, n);
   permute(nbonds, perm, n);
-  for (auto* a : {&inv_m, &inv_i, &mu, &lam, &vx, &vy, &om, &p, &fx, &fy, &tq}) permute(*a, perm, n);
+  for (auto* a : {&inv_m, &inv_i, &mu, &lam, &vx, &vy, &om, &p, &fx, &fy, &tq, &present})
+    permute(*a, perm, n);
   for (int b = 0; b < 2; ++b)
     for (auto* a : {&ux[b], &uy[b], &th[b], &qs[b], &qc[b]}) permute(*a, perm, n);
   // neighbour rows move with their particle; indices are remapped
@@ -187,7 +217,9 @@ void model<Real>::reorder(std::span<const std::int32_t> perm) {
   r0x.swap(r0x2);
   r0y.swap(r0y2);
   inv_r0.swap(ir2);
-  for (std::size_t k = 0; k < n; ++k) index_of_id[std::size_t(id[k])] = std::int32_t(k);
+  for (std::size_t k = 0; k < n; ++k)
+    if (id[k] >= 0) index_of_id[std::size_t(id[k])] = std::int32_t(k);
+  if (tiled) compute_runs();
 }
 
 template <class Real>
@@ -218,10 +250,11 @@ void model<Real>::morton_sort(double cell) {
 
 // ------------------------------------------------------------- building
 
+namespace {
 template <class Real>
-model<Real> build_from_points(std::span<const point2> pts, std::span<const int> mi,
-                              std::vector<material> mats, double D, double q, double px,
-                              double py, double cell_over_D) {
+model<Real> build_impl(std::span<const point2> pts, std::span<const int> mi,
+                       std::vector<material> mats, double D, double q, double px, double py,
+                       double cell_over_D, bool want_lattice, std::span<const char> hole) {
   if (!(D > 0)) bad("lattice.D", "expected a spacing > 0 m");
   if (!(q > 1 && q < 8)) bad("lattice.re", "expected 1 < re/D < 8");
   if (pts.size() != mi.size()) bad("points", "one material index per point expected");
@@ -305,6 +338,52 @@ model<Real> build_from_points(std::span<const point2> pts, std::span<const int> 
   for (auto& a : adj) maxdeg = std::max(maxdeg, a.size());
   m.slots = int(maxdeg);
 
+  // Lattice layout: slot k <-> lattice direction k (sorted by angle, then
+  // length), if every bond is a lattice vector.
+  struct dir_t {
+    int a, b;
+  };
+  std::vector<dir_t> dirs;
+  {
+    const int r = int(std::ceil(q)) + 1;
+    for (int a = -r; a <= r; ++a)
+      for (int b = -r; b <= r; ++b) {
+        const double d = std::hypot(double(a), double(b));
+        if (d > 0 && d * D < re) dirs.push_back({a, b});
+      }
+    std::sort(dirs.begin(), dirs.end(), [](const dir_t& u, const dir_t& v) {
+      const double au = std::atan2(double(u.b), double(u.a)), av = std::atan2(double(v.b), double(v.a));
+      if (au != av) return au < av;
+      return u.a * u.a + u.b * u.b < v.a * v.a + v.b * v.b;
+    });
+  }
+  std::vector<std::vector<int>> slot_of(want_lattice ? pts.size() : 0);
+  bool lattice = want_lattice;
+  for (std::size_t i = 0; lattice && i < pts.size(); ++i) {
+    slot_of[i].assign(adj[i].size(), -1);
+    for (std::size_t e = 0; e < adj[i].size() && lattice; ++e) {
+      const double fa = adj[i][e].dx / D, fb = adj[i][e].dy / D;
+      const long a = std::lround(fa), b = std::lround(fb);
+      if (std::abs(fa - double(a)) > 1e-9 || std::abs(fb - double(b)) > 1e-9) lattice = false;
+      for (std::size_t k = 0; k < dirs.size() && lattice; ++k)
+        if (dirs[k].a == a && dirs[k].b == b) slot_of[i][e] = int(k);
+      if (slot_of[i][e] < 0) lattice = false;
+    }
+  }
+  if (lattice) {
+    m.slots = int(dirs.size());
+    m.lattice_layout = true;
+    m.lat_r0x.resize(dirs.size());
+    m.lat_r0y.resize(dirs.size());
+    m.lat_inv_r0.resize(dirs.size());
+    for (std::size_t k = 0; k < dirs.size(); ++k) {
+      const double x = dirs[k].a * D, y = dirs[k].b * D;
+      m.lat_r0x[k] = Real(x);
+      m.lat_r0y[k] = Real(y);
+      m.lat_inv_r0[k] = Real(1 / std::hypot(x, y));
+    }
+  }
+
   auto zeros = [S](auto& a) { a.assign(S, 0); };
   zeros(m.x0);
   zeros(m.y0);
@@ -337,6 +416,12 @@ model<Real> build_from_points(std::span<const point2> pts, std::span<const int> 
       m.inv_r0[off] = pad_inv;
     }
   const double V = D * D;
+  if (m.lattice_layout)  // padding slot k keeps direction k: both layouts then agree bitwise
+    for (std::size_t i = 0; i < S; ++i)
+      for (int k = 0; k < m.slots; ++k) {
+        m.r0x[std::size_t(k) * S + i] = m.lat_r0x[std::size_t(k)];
+        m.r0y[std::size_t(k) * S + i] = m.lat_r0y[std::size_t(k)];
+      }
   for (std::size_t i = 0; i < m.n; ++i) {
     const int k = mi[i];
     if (k < 0 || std::size_t(k) >= m.materials.size())
@@ -351,8 +436,13 @@ model<Real> build_from_points(std::span<const point2> pts, std::span<const int> 
     m.lam[i] = Real(mt.lambda);
     m.nbonds[i] = std::int32_t(adj[i].size());
     for (std::size_t k2 = 0; k2 < adj[i].size(); ++k2) {
-      const std::size_t off = k2 * S + i;
-      const nb& b = adj[i][k2];
+      nb b = adj[i][k2];
+      const std::size_t slot = m.lattice_layout ? std::size_t(slot_of[i][k2]) : k2;
+      if (m.lattice_layout) {  // the exact lattice vector
+        b.dx = dirs[slot].a * D;
+        b.dy = dirs[slot].b * D;
+      }
+      const std::size_t off = slot * S + i;
       m.nbr[off] = index_t<Real>(b.j);
       // X_j - X_i in double, then rounded: the mirrored slot holds the exact negation
       m.r0x[off] = Real(b.dx);
@@ -361,8 +451,46 @@ model<Real> build_from_points(std::span<const point2> pts, std::span<const int> 
       m.inv_r0[off] = Real(1 / std::hypot(b.dx, b.dy));
     }
   }
+  m.present.assign(S, 0);
+  for (std::size_t i = 0; i < m.n; ++i) m.present[i] = 1;
+  if (!hole.empty()) {  // tiled: keep the given order, make the holes inert
+    m.tiled = true;
+    std::int32_t next = 0;
+    for (std::size_t i = 0; i < m.n; ++i) {
+      if (hole[i]) {
+        m.id[i] = -1;
+        m.present[i] = 0;
+        m.inv_m[i] = m.inv_i[i] = m.mu[i] = m.lam[i] = 0;
+        m.nbonds[i] = 0;
+        ++m.holes;
+      } else {
+        m.id[i] = next++;
+      }
+    }
+    m.index_of_id.assign(std::size_t(next), -1);
+    for (std::size_t i = 0; i < m.n; ++i) {
+      if (m.id[i] < 0) continue;
+      m.index_of_id[std::size_t(m.id[i])] = std::int32_t(i);
+      int real = 0;
+      for (int k = 0; k < m.slots; ++k) {
+        const auto j = std::size_t(m.nbr[std::size_t(k) * S + i]);
+        if (j != i && !hole[j]) ++real;
+      }
+      m.nbonds[i] = real;
+    }
+    m.compute_runs();
+    return m;
+  }
   m.morton_sort((cell_over_D > 0 ? cell_over_D : q) * D);
   return m;
+}
+}  // namespace
+
+template <class Real>
+model<Real> build_from_points(std::span<const point2> pts, std::span<const int> mi,
+                              std::vector<material> mats, double D, double q, double px,
+                              double py, double cell_over_D, bool want_lattice) {
+  return build_impl<Real>(pts, mi, std::move(mats), D, q, px, py, cell_over_D, want_lattice, {});
 }
 
 template <class Real>
@@ -383,6 +511,7 @@ model<Real> build_lattice(const lattice_spec& s) {
     bad("default_material", "index out of range");
   std::vector<point2> pts;
   std::vector<int> mi;
+  std::vector<std::array<long, 2>> site;
   const long i0 = long(std::floor(xmin / s.D)) - 1, i1 = long(std::ceil(xmax / s.D)) + 1;
   const long j0 = long(std::floor(ymin / s.D)) - 1, j1 = long(std::ceil(ymax / s.D)) + 1;
   for (long j = j0; j <= j1; ++j)
@@ -394,9 +523,56 @@ model<Real> build_lattice(const lattice_spec& s) {
         if (r.shape.contains(p)) k = r.material;
       pts.push_back(p);
       mi.push_back(k);
+      site.push_back({i, j});
     }
+  if (s.tile_w > 0 || s.tile_h > 0) {
+    if (s.tile_w <= 0 || s.tile_w % int(max_lanes) != 0 || s.tile_h <= 0)
+      bad("lattice.tile", "expected tile_w a positive multiple of " + std::to_string(max_lanes) +
+                              " and tile_h > 0");
+    if (pts.empty()) bad("domain", "no lattice point lies inside the domain");
+    long imin = site[0][0], jmin = site[0][1];
+    for (auto& st : site) {
+      imin = std::min(imin, st[0]);
+      jmin = std::min(jmin, st[1]);
+    }
+    const long TW = s.tile_w, TH = s.tile_h;
+    // occupied tiles in Morton order
+    std::vector<std::pair<std::uint64_t, std::array<long, 2>>> tiles;
+    for (auto& st : site) {
+      const long ti = (st[0] - imin) / TW, tj = (st[1] - jmin) / TH;
+      tiles.push_back({morton_key(std::uint32_t(ti), std::uint32_t(tj)), {ti, tj}});
+    }
+    std::sort(tiles.begin(), tiles.end());
+    tiles.erase(std::unique(tiles.begin(), tiles.end()), tiles.end());
+    std::unordered_map<std::uint64_t, std::size_t> where;  // (i, j) -> input point
+    auto key = [](long i, long j) { return (std::uint64_t(std::uint32_t(i)) << 32) | std::uint32_t(j); };
+    for (std::size_t q = 0; q < site.size(); ++q) where[key(site[q][0], site[q][1])] = q;
+    std::vector<point2> tp;
+    std::vector<int> tm;
+    std::vector<char> hole;
+    std::vector<std::size_t> src;
+    for (auto& t : tiles)
+      for (long lj = 0; lj < TH; ++lj)
+        for (long li = 0; li < TW; ++li) {
+          const long i = imin + t.second[0] * TW + li, j = jmin + t.second[1] * TH + lj;
+          const auto it = where.find(key(i, j));
+          tp.push_back({s.D / 2 + double(i) * s.D, s.D / 2 + double(j) * s.D});
+          tm.push_back(it == where.end() ? s.default_material : mi[it->second]);
+          hole.push_back(it == where.end());
+          src.push_back(it == where.end() ? std::size_t(-1) : it->second);
+        }
+    model<Real> m = build_impl<Real>(tp, tm, s.materials, s.D, s.re_over_D, s.period_x, s.period_y,
+                                     s.cell_over_D, true, hole);
+    // identities as in the untiled model: the index in the row-major site list
+    for (std::size_t q = 0; q < m.n; ++q)
+      if (!hole[q]) m.id[q] = std::int32_t(src[q]);
+    m.index_of_id.assign(pts.size(), -1);
+    for (std::size_t q = 0; q < m.n; ++q)
+      if (m.id[q] >= 0) m.index_of_id[std::size_t(m.id[q])] = std::int32_t(q);
+    return m;
+  }
   return build_from_points<Real>(pts, mi, s.materials, s.D, s.re_over_D, s.period_x, s.period_y,
-                                 s.cell_over_D);
+                                 s.cell_over_D, s.lattice_layout);
 }
 
 template <class To, class From>
@@ -436,6 +612,14 @@ model<To> convert(const model<From>& a) {
   cv(a.r0x, b.r0x);
   cv(a.r0y, b.r0y);
   cv(a.inv_r0, b.inv_r0);
+  b.lattice_layout = a.lattice_layout;
+  b.tiled = a.tiled;
+  b.holes = a.holes;
+  cv(a.present, b.present);
+  b.runs = a.runs;
+  cv(a.lat_r0x, b.lat_r0x);
+  cv(a.lat_r0y, b.lat_r0y);
+  cv(a.lat_inv_r0, b.lat_inv_r0);
   return b;
 }
 
@@ -445,10 +629,10 @@ template model<float> build_lattice<float>(const lattice_spec&);
 template model<double> build_lattice<double>(const lattice_spec&);
 template model<float> build_from_points<float>(std::span<const point2>, std::span<const int>,
                                                std::vector<material>, double, double, double,
-                                               double, double);
+                                               double, double, bool);
 template model<double> build_from_points<double>(std::span<const point2>, std::span<const int>,
                                                  std::vector<material>, double, double, double,
-                                                 double, double);
+                                                 double, double, bool);
 template model<double> convert<double, float>(const model<float>&);
 template model<float> convert<float, double>(const model<double>&);
 template model<double> convert<double, double>(const model<double>&);

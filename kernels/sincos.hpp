@@ -39,6 +39,9 @@ struct sincos_consts<float> {
 /// V is Real or an xsimd batch; `nearby` rounds to nearest, `pick(c, a, b)`
 /// selects a where c holds.
 template <class Real, class V, class Near, class Pick>
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
 inline void sincos_generic(const V& x, V& s, V& c, Near nearby, Pick pick) {
   using K = sincos_consts<Real>;
   const V k = nearby(x * V(K::two_over_pi));

@@ -1,6 +1,6 @@
 # mpsquake_sim: the thin simulation layer (step graph, verification scenes)
 # and the mpsquake program.
-add_library(mpsquake_sim solver.cpp verification.cpp scenes.cpp)
+add_library(mpsquake_sim solver.cpp verification.cpp scenes.cpp verification_lattice.cpp verification_rayleigh.cpp verification_cantilever.cpp)
 add_library(mpsquake::sim ALIAS mpsquake_sim)
 mpsquake_target_defaults(mpsquake_sim)
 target_link_libraries(mpsquake_sim PUBLIC mpsquake_kernels)

@@ -44,9 +44,10 @@ void elastic_solver<Real>::run_pressure() {
   const auto sv = m_.state();
   const auto pc = m_.coeffs();
   Real* p = m_.p.data();
+  const force_view<Real> f = m_.forces();
   const isa k = opt_.kernels;
   ex_.parallel_for(m_.stride, opt_.grain, [&](std::size_t b, std::size_t e) {
-    pressure_pass<Real>(k, nv, mv, sv, pc, p, b, e);
+    bond_pass<Real>(k, nv, mv, sv, pc, p, f, b, e);
   });
 }
 
@@ -59,11 +60,13 @@ void elastic_solver<Real>::run_force() {
   const auto vv = m_.velocities();
   const auto out = m_.next_state();
   const step_params<Real> sp{Real(dt_)};
-  const force_view<Real> store = opt_.store_forces ? m_.forces() : force_view<Real>{};
+  // the elastic part of f from the bond pass is completed in place: every
+  // block reads and writes only its own entries
+  const force_view<Real> f = m_.forces();
   const Real* p = m_.p.data();
   const isa k = opt_.kernels;
   ex_.parallel_for(m_.stride, opt_.grain, [&](std::size_t b, std::size_t e) {
-    force_integrate_pass<Real>(k, nv, mv, sv, pc, p, vv, out, sp, store, b, e);
+    pressure_force_integrate_pass<Real>(k, nv, mv, sv, pc, p, f, vv, out, sp, f, b, e);
   });
 }
 

@@ -68,4 +68,27 @@ void force_integrate_pass(isa, const neighbour_view<Real>&, const material_view<
                           const step_params<Real>&, const force_view<Real>& store,
                           std::size_t begin, std::size_t end);
 
+/// The solver's fast split of the step (two sweeps instead of three
+/// evaluations of the bond kinematics):
+///   bond_pass:  p_i (Eq. 13) and the elastic part of the pair force and the
+///               torque, f_i = sum K u_ij, t_i (into `f`), from one
+///               evaluation of each bond's kinematics;
+///   pressure_force_integrate_pass: adds the pressure force
+///               -(V d/n0) sum (p_i + p_j) w r_ij/|r_ij|^2 (needs only r_ij)
+///               to `f` and integrates; `store` as in force_integrate_pass.
+/// The sum order differs from force_pass (elastic terms first), so results
+/// agree with force_integrate_pass to round-off, not bitwise.
+template <class Real>
+void bond_pass(isa, const neighbour_view<Real>&, const material_view<Real>&,
+               const state_view<Real>&, const pair_coeffs<Real>&, Real* p,
+               const force_view<Real>& f, std::size_t begin, std::size_t end);
+
+template <class Real>
+void pressure_force_integrate_pass(isa, const neighbour_view<Real>&, const material_view<Real>&,
+                                   const state_view<Real>&, const pair_coeffs<Real>&,
+                                   const Real* p, const force_view<Real>& f,
+                                   const velocity_view<Real>&, const state_out<Real>&,
+                                   const step_params<Real>&, const force_view<Real>& store,
+                                   std::size_t begin, std::size_t end);
+
 }  // namespace mpsquake

@@ -72,6 +72,16 @@ struct lattice_spec {
   double period_y = 0;
   /// Cells for the Morton order, in units of D (0: one cell per re).
   double cell_over_D = 0;
+  /// Use the lattice layout of the neighbour table when every bond is a
+  /// lattice vector (see neighbour_view): a quarter of the bytes per slot.
+  bool lattice_layout = true;
+  /// Tiled storage (0: off): the lattice is cut into tiles of tile_w x
+  /// tile_h sites, tiles kept where they hold a particle and stored in the
+  /// Morton order of the tiles, sites row-major inside a tile, empty sites
+  /// as inert holes. Most neighbour loads are then contiguous instead of
+  /// gathered. tile_w must be a multiple of max_lanes.
+  int tile_w = 0;
+  int tile_h = 0;
 };
 
 /// Lattice constant n0 (Eq. 11): sum of w over the neighbours of an interior
@@ -114,12 +124,31 @@ class model {
   avector<Real> p;           ///< pressure of the last pressure pass
   avector<Real> fx, fy, tq;  ///< restoring force of the last force pass (if stored)
 
-  // --- neighbour table, slot-major: entry (k, i) at k * stride + i
+  // --- neighbour table, slot-major: entry (k, i) at k * stride + i. The
+  // per-slot arrays are always filled (general layout); with lattice_layout
+  // slot k is lattice direction k for every particle and the kernels read
+  // its reference vector from lat_r0x[k], ... instead.
   avector<index_t<Real>> nbr;
   avector<Real> r0x, r0y, inv_r0;
+  bool lattice_layout = false;
+  avector<Real> lat_r0x, lat_r0y, lat_inv_r0;
+
+  // --- tiled models: holes (empty sites, id -1) among the particles
+  bool tiled = false;
+  std::size_t holes = 0;
+  avector<Real> present;            ///< 1 particle, 0 hole or padding
+  avector<std::int32_t> runs;       ///< see neighbour_view::runs
+  /// Real particles (n counts the holes of a tiled model too).
+  std::size_t particles() const noexcept { return n - holes; }
+  bool is_hole(std::size_t i) const noexcept { return id[i] < 0; }
+  /// Rebuilds the run table from the neighbour table.
+  void compute_runs();
 
   pair_coeffs<Real> coeffs() const;
+  /// The view the kernels should use (lattice layout when the model has it).
   neighbour_view<Real> neighbours() const;
+  /// The same table in the general layout (per-slot arrays).
+  neighbour_view<Real> neighbours_general() const;
   material_view<Real> material_data() const;
   state_view<Real> state() const;
   state_out<Real> next_state();
@@ -152,7 +181,8 @@ model<Real> build_lattice(const lattice_spec& spec);
 template <class Real>
 model<Real> build_from_points(std::span<const point2> points, std::span<const int> material_index,
                               std::vector<material> materials, double D, double re_over_D,
-                              double period_x = 0, double period_y = 0, double cell_over_D = 0);
+                              double period_x = 0, double period_y = 0, double cell_over_D = 0,
+                              bool lattice_layout = true);
 
 /// The same model in another precision (the same bonds and order).
 template <class To, class From>

@@ -2,10 +2,10 @@
 //
 // One step is a fixed task graph, built once per solver (docs/step-graph.md):
 //
-//   [pressure]  reads u^n, theta^n (state buffer cur), writes p
-//       |
-//   [force+integrate]  reads u^n, theta^n, p, v^{n-1/2}; writes v^{n+1/2},
-//       |              u^{n+1}, theta^{n+1} (buffer cur^1), optionally f^n
+//   [bond]      reads u^n, theta^n (state buffer cur); writes p and the
+//       |       elastic pair force and torque into f (m.fx, fy, tq)
+//   [pressure force + integrate]  reads u^n, p, f, v^{n-1/2}; completes f^n
+//       |       in place, writes v^{n+1/2}, u^{n+1}, theta^{n+1} (buffer cur^1)
 //   [swap]      cur ^= 1, t += dt
 //
 // Each node is a parallel loop over particle blocks of `grain` particles.
@@ -26,7 +26,7 @@ namespace mpsquake {
 struct solver_options {
   isa kernels = best_isa();
   std::size_t grain = 1024;  ///< particles per task (a multiple of max_lanes)
-  bool store_forces = false; ///< keep the restoring force of each step in m.fx, fy, tq
+  bool store_forces = true;  ///< (always: the restoring force of each step ends in m.fx, fy, tq)
 };
 
 template <class Real>

@@ -16,6 +16,7 @@
 //    own bonds and no kernel ever writes another particle's data.
 #pragma once
 #include <cstddef>
+#include <cstdint>
 
 #include "mpsquake/config.hpp"
 
@@ -25,6 +26,15 @@ namespace mpsquake {
 /// vector X_j - X_i (later: the slipped reference, Eq. 34); the current bond
 /// vector is r_ij = r0 + (u_j - u_i), formed from small numbers only, so that
 /// float keeps its resolution far from the origin.
+///
+/// Two layouts, chosen once per scene:
+///  * general: r0x, r0y, inv_r0 are per-slot arrays (k * stride + i); any
+///    bond set (slipped references, contacts, irregular points);
+///  * lattice: slot k is lattice direction k for every particle, so the
+///    reference vector is a per-slot constant (lattice_r0x[k], ...), and only
+///    the neighbour index is streamed (a quarter of the bytes). A missing
+///    neighbour is a slot that points at the particle itself; its weight is
+///    masked to 0. Set lattice_r0x to select this layout (r0x is then unused).
 template <class Real>
 struct neighbour_view {
   std::size_t stride = 0;  ///< padded particle count, multiple of max_lanes
@@ -33,6 +43,17 @@ struct neighbour_view {
   const Real* r0x = nullptr;
   const Real* r0y = nullptr;
   const Real* inv_r0 = nullptr;  ///< 1 / |r0|
+  const Real* lattice_r0x = nullptr;     ///< [slots] lattice layout only
+  const Real* lattice_r0y = nullptr;     ///< [slots]
+  const Real* lattice_inv_r0 = nullptr;  ///< [slots]
+  /// Optional: 1 for a particle, 0 for a hole (an empty lattice site of a
+  /// tiled model); a bond to a hole has weight 0. nullptr: all present.
+  const Real* present = nullptr;
+  /// Optional run table [stride / max_lanes][slots]: the first neighbour
+  /// index when the max_lanes particles of a group have consecutive
+  /// neighbours j0, j0+1, ... in slot k (then loaded contiguously instead of
+  /// gathered), else -1. Never set for a slot pointing at its own group.
+  const std::int32_t* runs = nullptr;
 };
 
 /// Per-particle constants derived from its material.
