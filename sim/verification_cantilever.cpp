@@ -48,6 +48,7 @@ cantilever_measurement measure_cantilever(const material& mat, const cantilever_
   const double wL = eb_mode(1)[0];
   std::vector<std::size_t> tip;
   for (std::size_t i = 0; i < m.n; ++i) {
+    if (m.is_hole(i)) continue;  // (tiled storage) not a particle
     const double x = m.x0[i], y = m.y0[i];
     if (x < 0) {
       m.fix(i);
@@ -89,7 +90,7 @@ cantilever_measurement measure_cantilever(const material& mat, const cantilever_
   r.omega = 2 * std::numbers::pi / r.period;
   r.dt = dt;
   r.steps = nsteps;
-  r.particles = m.n;
+  r.particles = m.particles();
   return r;
 }
 

@@ -48,6 +48,10 @@ rayleigh_measurement measure_rayleigh_wave(const material& mat, int ppw, const m
   std::vector<std::size_t> top;
   double norm_top = 0, norm_all = 0;
   for (std::size_t i = 0; i < m.n; ++i) {
+    if (m.is_hole(i)) {  // (tiled storage) not a particle
+      phi[i] = {0, 0, 0};
+      continue;
+    }
     if (m.y0[i] < fixed_rows * D) {
       m.fix(i);
       m.set_displacement(i, 0, 0, 0);
@@ -96,7 +100,7 @@ rayleigh_measurement measure_rayleigh_wave(const material& mat, int ppw, const m
   r.dt = dt;
   r.depth = depth;
   r.steps = nsteps;
-  r.particles = m.n;
+  r.particles = m.particles();
   return r;
 }
 
