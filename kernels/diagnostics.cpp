@@ -70,7 +70,7 @@ energy total_energy(const model<Real>& m, const Real* vx, const Real* vy, const 
       acc += b.w * (b.ex * b.rx + b.ey * b.ry) / std::hypot(b.rx, b.ry) * b.inv_r0;
     }
     (void)s;
-    if (m.lam[i] > 0) {
+    if (m.lam[i] != 0) {  // lambda < 0 (nu < 0) gives a negative term: still the potential
       const double p = -double(m.lam[i]) * (dim / m.n0) * acc;
       e.pressure += V * p * p / (2 * double(m.lam[i]));
     }

@@ -20,7 +20,11 @@
 // so instantiations for different sets never collide.
 #pragma once
 #include <cstddef>
+#include <type_traits>
 #include <xsimd/xsimd.hpp>
+#if defined(__AVX2__) || defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 #include "kernel_table.hpp"
 #include "sincos.hpp"
@@ -52,7 +56,29 @@ struct elastic_simd {
   // neighbour data of slot k: one contiguous load when the run table says the
   // lanes' neighbours are consecutive, else a gather
   MPSQUAKE_ALWAYS_INLINE static B fetch(const Real* a, const kin& b) {
-    return b.j0 >= 0 ? B::load_unaligned(a + b.j0) : B::gather(a, b.j);
+    return b.j0 >= 0 ? B::load_unaligned(a + b.j0) : gather(a, b.j);
+  }
+
+  // xsimd's gather is not always inlined by GCC (a call per slot); the
+  // hardware gathers of AVX2 and AVX-512 are issued directly.
+  MPSQUAKE_ALWAYS_INLINE static B gather(const Real* a, const I& j) {
+#if defined(__AVX512F__)
+    if constexpr (std::is_same_v<Arch, xsimd::avx512bw>) {
+      if constexpr (sizeof(Real) == 8)
+        return B(_mm512_i64gather_pd(j, a, 8));
+      else
+        return B(_mm512_i32gather_ps(j, a, 4));
+    }
+#endif
+#if defined(__AVX2__)
+    if constexpr (std::is_same_v<Arch, xsimd::fma3<xsimd::avx2>>) {
+      if constexpr (sizeof(Real) == 8)
+        return B(_mm256_i64gather_pd(a, j, 8));
+      else
+        return B(_mm256_i32gather_ps(a, j, 4));
+    }
+#endif
+    return B::gather(a, j);
   }
 
   MPSQUAKE_ALWAYS_INLINE static own load_own(const state_view<Real>& s, std::size_t i) {

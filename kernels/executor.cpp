@@ -2,7 +2,9 @@
 #include "mpsquake/executor.hpp"
 
 #include <algorithm>
+#include <memory>
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
@@ -15,12 +17,18 @@ void serial_executor::parallel_for(std::size_t n, std::size_t grain, range_fn bo
 }
 
 struct tbb_executor::impl {
+  // oneTBB caps its workers at cores - 1 unless told otherwise: an executor
+  // asked for more threads than cores raises the cap while it lives.
+  std::unique_ptr<tbb::global_control> allow;
   tbb::task_arena arena;
-  unsigned threads;
+  unsigned threads = 1;
 };
 
 tbb_executor::tbb_executor(unsigned threads) : impl_(std::make_unique<impl>()) {
   const int t = threads == 0 ? tbb::this_task_arena::max_concurrency() : int(threads);
+  if (std::size_t(t) > tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism))
+    impl_->allow = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                         std::size_t(t));
   impl_->arena.initialize(t);
   impl_->threads = unsigned(t);
 }
