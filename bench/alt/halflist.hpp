@@ -22,6 +22,11 @@
 //                  Deterministic for a fixed number of parts P (here P = the
 //                  thread count), but the round-off changes with P.
 //
+//  worker_buffers_lattice  the same with the library's lattice layout: half
+//                  slot k is one of the 6 upper lattice directions for every
+//                  particle, r0 a per-slot constant, only j streamed (needs a
+//                  model with lattice_layout).
+//
 // Same formulas, same operation order per bond as kernels/elastic_scalar.cpp;
 // the per-bond terms are bitwise those of the full list (the mirrored bond
 // gives the exact negation), only the order of the per-particle sums differs.
@@ -39,7 +44,7 @@
 
 namespace mpsbench {
 
-enum class alt_kind { colour, worker_buffers };
+enum class alt_kind { colour, worker_buffers, worker_buffers_lattice };
 
 struct alt_stats {
   std::size_t bonds = 0;            ///< half-list bonds (= model.bond_count())

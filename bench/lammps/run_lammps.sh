@@ -120,6 +120,7 @@ echo
 printf '%-7s %5s %7s %7s %6s %10s %10s %16s %16s %8s\n' config ranks threads atoms steps best_s median_s pstep/s_best pstep/s_median speedup
 base=""
 for name in "${NAMES[@]}"; do
+    # shellcheck disable=SC2086  # word splitting of the time list is intended
     stats=$(printf '%s\n' ${TIMES[$name]} | sort -g | awk '{a[NR]=$1} END{med=(NR%2)?a[(NR+1)/2]:(a[NR/2]+a[NR/2+1])/2; print a[1], med}')
     read -r best med <<<"$stats"
     m=${ATOMS[$name]}; n=${STEPS[$name]}
