@@ -92,8 +92,22 @@ void perturb(model<Real>& m) {
   }
 }
 
+// The kernel and prototype benchmarks run on the plain (untiled) storage, so
+// that every slot is a real bond or a padding slot and bytes/bond is exact;
+// the elastic step runs on the scene as shipped (tiled, see scenes.hpp).
 template <class Real>
 const model<Real>& base_model() {
+  static const model<Real> m = [] {
+    lattice_spec s = wave_slope_spec(2);
+    s.tile_w = s.tile_h = 0;
+    model<Real> b = build_lattice<Real>(s);
+    perturb(b);
+    return b;
+  }();
+  return m;
+}
+template <class Real>
+const model<Real>& scene_model() {
   static const model<Real> m = [] {
     model<Real> b = build_lattice<Real>(wave_slope_spec(2));
     perturb(b);
@@ -113,6 +127,7 @@ struct storage_variant {
 const storage_variant storage_variants[] = {
     {"general", false, 0, 0},     {"lattice", true, 0, 0},       {"tiled16x8", true, 16, 8},
     {"tiled16x16", true, 16, 16}, {"tiled32x16", true, 32, 16}, {"tiled64x16", true, 64, 16},
+    {"tiled64x4", true, 64, 4},   {"tiled128x8", true, 128, 8},
 };
 template <class Real>
 model<Real> storage_model(const storage_variant& v) {
@@ -367,7 +382,7 @@ void BM_Kernel(benchmark::State& st, kern k, isa which, unsigned threads) {
 
 template <class Real>
 void BM_ElasticStep(benchmark::State& st, unsigned threads) {
-  model<Real> m = base_model<Real>();
+  model<Real> m = scene_model<Real>();
   elastic_solver<Real> sol(m, step_dt(), dt_limit(), exec(threads), {best_isa(), grain, false});
   sol.step(2);
   const auto t0 = std::chrono::steady_clock::now();

@@ -97,7 +97,8 @@ TEMPLATE_TEST_CASE("lattice generation: counts, slots, materials, bonds", "[mode
     }
   }
   SECTION("wave-slope scene at D = 2") {
-    const lattice_spec s = wave_slope_spec(2, 2.1);
+    lattice_spec s = wave_slope_spec(2, 2.1);
+    s.tile_w = s.tile_h = 0;  // the plain storage: n counts particles only
     model<Real> m = build_lattice<Real>(s);
     std::printf("  wave-slope D = 2: %zu particles, %d slots (re 2.1), %zu bonds\n", m.n, m.slots,
                 m.bond_count());
@@ -121,8 +122,9 @@ TEMPLATE_TEST_CASE("lattice generation: counts, slots, materials, bonds", "[mode
     CHECK(count[1] == 800u * 30u);
     CHECK(count[0] == m.n - count[1] - count[2]);
     if constexpr (sizeof(Real) == 4) {
-      const model<Real> m3 = build_lattice<Real>(wave_slope_spec(2, 3.1));
-      CHECK(m3.n == 67540);
+      const model<Real> m3 = build_lattice<Real>(wave_slope_spec(2, 3.1));  // tiled (default)
+      CHECK(m3.tiled);
+      CHECK(m3.particles() == 67540);
       CHECK(m3.slots == 28);
       CHECK(m3.n0 == lattice_n0(3.1));
     }

@@ -34,7 +34,9 @@ TEMPLATE_TEST_CASE("tiled and untiled storage give bitwise the same state by id"
   for (double q : {2.1, 3.1})
     for (isa k : available_isas()) {
       lattice_spec s = wave_slope_spec(16, q);  // ~1,000 particles, same shape and layers
+      s.tile_w = s.tile_h = 0;
       model<Real> a = build_lattice<Real>(s);
+      REQUIRE(!a.tiled);
       s.tile_w = 16;
       s.tile_h = 4;
       model<Real> b = build_lattice<Real>(s);
