@@ -86,20 +86,59 @@ struct elastic_simd {
             B::load_aligned(s.qc + i)};
   }
 
-  template <bool Lattice>
-  MPSQUAKE_ALWAYS_INLINE static kin kinematics(const neighbour_view<Real>& nv, const state_view<Real>& s,
-                               const own& o, const B& re, int k, std::size_t i,
-                               const I& self) {
-    const B two(Real(2));
-    const B one(Real(1));
-    const std::size_t off = std::size_t(k) * nv.stride + i;
-    kin b;
+  // Where slot k of the batch at i finds its neighbours: a contiguous run
+  // (j0 >= 0, from the run table) or the index vector for a gather.
+  MPSQUAKE_ALWAYS_INLINE static void locate(const neighbour_view<Real>& nv, int k, std::size_t i,
+                                            kin& b) {
     b.j0 = -1;
     if (nv.runs) {
       const std::int32_t r = nv.runs[(i / max_lanes) * std::size_t(nv.slots) + std::size_t(k)];
       if (r >= 0) b.j0 = std::ptrdiff_t(r) + std::ptrdiff_t(i % max_lanes);
     }
-    if (b.j0 < 0) b.j = I::load_aligned(nv.j + off);
+    if (b.j0 < 0) b.j = I::load_aligned(nv.j + std::size_t(k) * nv.stride + i);
+  }
+
+  // Reference vector and 1/|r0| of slot k: per-slot constants (lattice
+  // layout) or per-slot arrays (general layout).
+  template <bool Lattice>
+  MPSQUAKE_ALWAYS_INLINE static void reference(const neighbour_view<Real>& nv, int k,
+                                               std::size_t i, B& r0x, B& r0y, B& inv_r0) {
+    if constexpr (Lattice) {
+      r0x = B(nv.lattice_r0x[k]);
+      r0y = B(nv.lattice_r0y[k]);
+      inv_r0 = B(nv.lattice_inv_r0[k]);
+    } else {
+      const std::size_t off = std::size_t(k) * nv.stride + i;
+      r0x = B::load_aligned(nv.r0x + off);
+      r0y = B::load_aligned(nv.r0y + off);
+      inv_r0 = B::load_aligned(nv.inv_r0 + off);
+    }
+  }
+
+  // Weight w = max(re/|r0| - 1, 0) (Eq. 10), zero for a missing neighbour
+  // (lattice layout: a slot pointing at its own particle; a contiguous run
+  // never does) and for a hole of a tiled model.
+  template <bool Lattice>
+  MPSQUAKE_ALWAYS_INLINE static B weight(const neighbour_view<Real>& nv, const kin& b, const B& re,
+                                         const B& inv_r0, const I& self) {
+    B w = xsimd::max(re * inv_r0 - B(Real(1)), B(Real(0)));
+    if constexpr (Lattice) {
+      if (b.j0 < 0) {
+        const I keep = xsimd::select(b.j == self, I(index_t<Real>(0)), I(index_t<Real>(-1)));
+        w = w & xsimd::bitwise_cast<B>(keep);
+      }
+    }
+    if (nv.present) w = w * fetch(nv.present, b);
+    return w;
+  }
+
+  template <bool Lattice>
+  MPSQUAKE_ALWAYS_INLINE static kin kinematics(const neighbour_view<Real>& nv, const state_view<Real>& s,
+                               const own& o, const B& re, int k, std::size_t i,
+                               const I& self) {
+    const B two(Real(2));
+    kin b;
+    locate(nv, k, i, b);
     const B dux = fetch(s.ux, b) - o.ux;
     const B duy = fetch(s.uy, b) - o.uy;
     const B qsj = fetch(s.qs, b);
@@ -109,30 +148,13 @@ struct elastic_simd {
     const B h = two * (sig * sig);
     const B sn = two * (sig * gam);
     B r0x, r0y;
-    if constexpr (Lattice) {
-      r0x = B(nv.lattice_r0x[k]);
-      r0y = B(nv.lattice_r0y[k]);
-      b.inv_r0 = B(nv.lattice_inv_r0[k]);
-    } else {
-      r0x = B::load_aligned(nv.r0x + off);
-      r0y = B::load_aligned(nv.r0y + off);
-      b.inv_r0 = B::load_aligned(nv.inv_r0 + off);
-    }
+    reference<Lattice>(nv, k, i, r0x, r0y, b.inv_r0);
     b.rx = r0x + dux;
     b.ry = r0y + duy;
     b.ex = (dux + h * r0x) + sn * r0y;
     b.ey = (duy - sn * r0x) + h * r0y;
     b.rr = b.rx * b.rx + b.ry * b.ry;
-    b.w = xsimd::max(re * b.inv_r0 - one, B(Real(0)));
-    if constexpr (Lattice) {
-      // a slot that points at its own particle is a missing neighbour: w = 0
-      // (a contiguous run never does)
-      if (b.j0 < 0) {
-        const I keep = xsimd::select(b.j == self, I(index_t<Real>(0)), I(index_t<Real>(-1)));
-        b.w = b.w & xsimd::bitwise_cast<B>(keep);
-      }
-    }
-    if (nv.present) b.w = b.w * fetch(nv.present, b);  // tiled model: holes weigh 0
+    b.w = weight<Lattice>(nv, b, re, b.inv_r0, self);
     return b;
   }
 
@@ -320,7 +342,6 @@ struct elastic_simd {
                                    const step_params<Real>& sp, const force_view<Real>& store,
                                    std::size_t begin, std::size_t end) {
     const B re(pc.re);
-    const B one(Real(1));
     const B kpf(pc.k_pressure_force);
     const B dt(sp.dt);
     const I iota = lane_iota();
@@ -331,35 +352,14 @@ struct elastic_simd {
       B fx = B::load_aligned(f.fx + i), fy = B::load_aligned(f.fy + i);
       const B tq = B::load_aligned(f.tq + i);
       for (int k = 0; k < nv.slots; ++k) {
-        const std::size_t off = std::size_t(k) * nv.stride + i;
         kin b;  // only j, j0 are used here
-        b.j0 = -1;
-        if (nv.runs) {
-          const std::int32_t r = nv.runs[(i / max_lanes) * std::size_t(nv.slots) + std::size_t(k)];
-          if (r >= 0) b.j0 = std::ptrdiff_t(r) + std::ptrdiff_t(i % max_lanes);
-        }
-        if (b.j0 < 0) b.j = I::load_aligned(nv.j + off);
+        locate(nv, k, i, b);
         B r0x, r0y, inv_r0;
-        if constexpr (L) {
-          r0x = B(nv.lattice_r0x[k]);
-          r0y = B(nv.lattice_r0y[k]);
-          inv_r0 = B(nv.lattice_inv_r0[k]);
-        } else {
-          r0x = B::load_aligned(nv.r0x + off);
-          r0y = B::load_aligned(nv.r0y + off);
-          inv_r0 = B::load_aligned(nv.inv_r0 + off);
-        }
+        reference<L>(nv, k, i, r0x, r0y, inv_r0);
         const B rx = r0x + (fetch(s.ux, b) - uxi);
         const B ry = r0y + (fetch(s.uy, b) - uyi);
         const B rr = rx * rx + ry * ry;
-        B w = xsimd::max(re * inv_r0 - one, B(Real(0)));
-        if constexpr (L) {
-          if (b.j0 < 0) {
-            const I keep = xsimd::select(b.j == self, I(index_t<Real>(0)), I(index_t<Real>(-1)));
-            w = w & xsimd::bitwise_cast<B>(keep);
-          }
-        }
-        if (nv.present) w = w * fetch(nv.present, b);
+        const B w = weight<L>(nv, b, re, inv_r0, self);
         const B kp = ((kpf * w) * (pi + fetch(p, b))) / rr;
         fx = fx - kp * rx;
         fy = fy - kp * ry;
