@@ -36,7 +36,9 @@ void check_time_step(double dt, const dt_estimate& est, const std::string& what)
 }
 
 template <class Real>
-dt_estimate estimate_stable_dt(const model<Real>& src, const dt_options& opt) {
+dt_estimate estimate_stable_dt(const model<Real>& src, const dt_options& opt, executor* ex) {
+  serial_executor serial;
+  executor& run = ex ? *ex : serial;
   model<double> m = convert<double>(src);
   const std::size_t n = m.n, S = m.stride;
   const isa k = best_isa();
@@ -56,9 +58,16 @@ dt_estimate estimate_stable_dt(const model<Real>& src, const dt_options& opt) {
     for (std::size_t i = 0; i < n; ++i)
       m.set_displacement(i, u0x[i] + eps * y[3 * i], u0y[i] + eps * y[3 * i + 1],
                          t0[i] + eps * y[3 * i + 2]);
-    pressure_pass<double>(k, m.neighbours(), m.material_data(), m.state(), pc, m.p.data(), 0, S);
-    force_pass<double>(k, m.neighbours(), m.material_data(), m.state(), pc, m.p.data(),
-                       {fx.data(), fy.data(), tq.data()}, 0, S);
+    const auto nv = m.neighbours();
+    const auto mv = m.material_data();
+    const auto sv = m.state();
+    run.parallel_for(S, 1024, [&](std::size_t b, std::size_t e) {
+      pressure_pass<double>(k, nv, mv, sv, pc, m.p.data(), b, e);
+    });
+    const force_view<double> out{fx.data(), fy.data(), tq.data()};
+    run.parallel_for(S, 1024, [&](std::size_t b, std::size_t e) {
+      force_pass<double>(k, nv, mv, sv, pc, m.p.data(), out, b, e);
+    });
   };
   std::vector<double> y(3 * n);
   auto apply = [&](const std::vector<double>& x, std::vector<double>& out) {
@@ -141,7 +150,7 @@ dt_estimate estimate_stable_dt(const model<Real>& src, const dt_options& opt) {
   return e;
 }
 
-template dt_estimate estimate_stable_dt<float>(const model<float>&, const dt_options&);
-template dt_estimate estimate_stable_dt<double>(const model<double>&, const dt_options&);
+template dt_estimate estimate_stable_dt<float>(const model<float>&, const dt_options&, executor*);
+template dt_estimate estimate_stable_dt<double>(const model<double>&, const dt_options&, executor*);
 
 }  // namespace mpsquake

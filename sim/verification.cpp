@@ -53,7 +53,7 @@ wave_measurement measure_plane_wave(const material& mat, wave_kind kind, int ppw
     else  // with the continuum rotation 1/2 curl u, so the optical mode stays quiet
       m.set_displacement(i, 0, A * shape[i], 0.5 * A * k * std::cos(k * m.x0[i]));
   }
-  const dt_estimate est = estimate_stable_dt(m);
+  const dt_estimate est = estimate_stable_dt(m, {}, &ex);
   const double dt = o.dt_factor * est.dt_limit;
   elastic_solver<Real> sol(m, dt, est, ex, {o.kernels, 1024, false});
   const double c_th = kind == wave_kind::p ? mat.vp() : mat.vs();

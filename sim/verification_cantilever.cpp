@@ -60,7 +60,7 @@ cantilever_measurement measure_cantilever(const material& mat, const cantilever_
     m.set_displacement(i, -(y - H / 2) * slope, A * w / wL, slope);
     if (x > L - D) tip.push_back(i);
   }
-  const dt_estimate est = estimate_stable_dt(m);
+  const dt_estimate est = estimate_stable_dt(m, {}, &ex);
   const double dt = o.dt_factor * est.dt_limit;
   elastic_solver<Real> sol(m, dt, est, ex, {o.kernels, 1024, false});
   // duration from the plane-strain Euler-Bernoulli estimate, with a margin

@@ -68,7 +68,7 @@ rayleigh_measurement measure_rayleigh_wave(const material& mat, int ppw, const m
     }
   }
   if (!(norm_top > 0)) throw std::invalid_argument("rayleigh: the mode field vanishes on the surface");
-  const dt_estimate est = estimate_stable_dt(m);
+  const dt_estimate est = estimate_stable_dt(m, {}, &ex);
   const double dt = o.dt_factor * est.dt_limit;
   elastic_solver<Real> sol(m, dt, est, ex, {o.kernels, 1024, false});
   // c_R / Vs > 0.87 for every Poisson ratio in [0, 1/2]

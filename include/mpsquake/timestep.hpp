@@ -13,6 +13,7 @@
 #pragma once
 #include <string>
 
+#include "mpsquake/executor.hpp"
 #include "mpsquake/kernels.hpp"
 #include "mpsquake/model.hpp"
 
@@ -35,8 +36,11 @@ struct dt_options {
   unsigned seed = 12345;
 };
 
+/// The kernel passes of each Lanczos step run through `ex` when given (a
+/// serial loop otherwise); the result does not depend on it.
 template <class Real>
-dt_estimate estimate_stable_dt(const model<Real>& m, const dt_options& = {});
+dt_estimate estimate_stable_dt(const model<Real>& m, const dt_options& = {},
+                               executor* ex = nullptr);
 
 /// Throws std::invalid_argument naming the request and the limit when
 /// dt > est.dt_limit, or dt <= 0.

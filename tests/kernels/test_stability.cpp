@@ -193,3 +193,13 @@ TEST_CASE("(b) check_time_step refuses non-positive and non-finite steps", "[sta
     CHECK(msg.find(limit_text(1e-3)) != std::string::npos);
   }
 }
+
+TEST_CASE("estimate_stable_dt gives the same answer through any executor", "[stability][executor]") {
+  auto m = build_lattice<double>(kt::irregular_spec(2.1));
+  const dt_estimate a = estimate_stable_dt(m);
+  tbb_executor two(2);
+  const dt_estimate b = estimate_stable_dt(m, {}, &two);
+  CHECK(a.omega_max == b.omega_max);  // bitwise: the kernels do not depend on the partition
+  CHECK(a.iterations == b.iterations);
+  CHECK(a.dt_limit == b.dt_limit);
+}
