@@ -27,12 +27,24 @@ struct bond_kin {
   Real inv_r0;
 };
 
+// Weight of slot k (Eq. 10): w = max(re/|r0| - 1, 0), so general padding
+// slots (just outside re) weigh 0; also 0 for a missing neighbour of the
+// lattice layout (a slot pointing at its own particle) and for a hole.
+template <class Real>
+inline Real weight(const neighbour_view<Real>& nv, const pair_coeffs<Real>& pc, Real inv_r0,
+                   std::size_t i, std::size_t j) {
+  const Real w0 = pc.re * inv_r0 - Real(1);
+  Real w = w0 > Real(0) ? w0 : Real(0);
+  if (nv.lattice_r0x != nullptr && j == i) w = Real(0);
+  if (nv.present) w = w * nv.present[j];
+  return w;
+}
+
 template <class Real>
 inline bond_kin<Real> kinematics(const neighbour_view<Real>& nv, const state_view<Real>& s,
                                  const pair_coeffs<Real>& pc, std::size_t i, int k,
                                  std::size_t j) {
   const Real two = 2;
-  const Real one = 1;
   const std::size_t off = std::size_t(k) * nv.stride + i;
   const bool lattice = nv.lattice_r0x != nullptr;
   bond_kin<Real> b;
@@ -50,10 +62,7 @@ inline bond_kin<Real> kinematics(const neighbour_view<Real>& nv, const state_vie
   b.ey = (duy - sn * r0x) + h * r0y;
   b.rr = b.rx * b.rx + b.ry * b.ry;
   b.inv_r0 = lattice ? nv.lattice_inv_r0[k] : nv.inv_r0[off];
-  const Real w = pc.re * b.inv_r0 - one;
-  b.w = w > Real(0) ? w : Real(0);  // Eq. 10; general padding slots sit just outside re
-  if (lattice && j == i) b.w = Real(0);  // lattice layout: a missing neighbour
-  if (nv.present) b.w = b.w * nv.present[j];  // tiled model: a hole
+  b.w = weight(nv, pc, b.inv_r0, i, j);
   return b;
 }
 
@@ -201,10 +210,7 @@ void pressure_integrate(const neighbour_view<Real>& nv, const material_view<Real
       const Real rx = r0x + (s.ux[j] - s.ux[i]);
       const Real ry = r0y + (s.uy[j] - s.uy[i]);
       const Real rr = rx * rx + ry * ry;
-      const Real w0 = pc.re * inv_r0 - Real(1);
-      Real w = w0 > Real(0) ? w0 : Real(0);
-      if (lattice && j == i) w = Real(0);
-      if (nv.present) w = w * nv.present[j];
+      const Real w = weight(nv, pc, inv_r0, i, j);
       const Real kp = ((pc.k_pressure_force * w) * (p[i] + p[j])) / rr;
       fx = fx - kp * rx;
       fy = fy - kp * ry;
