@@ -56,23 +56,34 @@ dt_estimate estimate_stable_dt(const model<Real>& src, const dt_options& opt, ex
     sm[3 * i] = sm[3 * i + 1] = std::sqrt(m.inv_m[i]);
     sm[3 * i + 2] = std::sqrt(m.inv_i[i]);
   }
-  avector<double> fxp(S), fyp(S), tqp(S), fxm(S), fym(S), tqm(S);
-  auto forces_at = [&](const std::vector<double>& y, double eps, avector<double>& fx,
-                       avector<double>& fy, avector<double>& tq) {
-    for (std::size_t i = 0; i < n; ++i)
-      m.set_displacement(i, u0x[i] + eps * y[3 * i], u0y[i] + eps * y[3 * i + 1],
-                         t0[i] + eps * y[3 * i + 2]);
+  // K y = -(f(u0 + eps y) - f(u0)) / eps: the restoring force is linear in
+  // the displacement about the reference state (small strain), so the
+  // one-sided difference is as good as the central one (rounding only, of
+  // relative size 1e-16 / 1e-7) at half the force evaluations.
+  avector<double> fx(S), fy(S), tq(S), f0x(S), f0y(S), t0q(S);
+  auto forces_at = [&](const std::vector<double>* y, double eps, avector<double>& ox,
+                       avector<double>& oy, avector<double>& ot) {
+    run.parallel_for(n, 4096, [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) {
+        if (y)
+          m.set_displacement(i, u0x[i] + eps * (*y)[3 * i], u0y[i] + eps * (*y)[3 * i + 1],
+                             t0[i] + eps * (*y)[3 * i + 2]);
+        else
+          m.set_displacement(i, u0x[i], u0y[i], t0[i]);
+      }
+    });
     const auto nv = m.neighbours();
     const auto mv = m.material_data();
     const auto sv = m.state();
     run.parallel_for(S, 1024, [&](std::size_t b, std::size_t e) {
       pressure_pass<double>(k, nv, mv, sv, pc, m.p.data(), b, e);
     });
-    const force_view<double> out{fx.data(), fy.data(), tq.data()};
+    const force_view<double> out{ox.data(), oy.data(), ot.data()};
     run.parallel_for(S, 1024, [&](std::size_t b, std::size_t e) {
       force_pass<double>(k, nv, mv, sv, pc, m.p.data(), out, b, e);
     });
   };
+  forces_at(nullptr, 0, f0x, f0y, t0q);
   std::vector<double> y(3 * n);
   auto apply = [&](const std::vector<double>& x, std::vector<double>& out) {
     double ymax = 0;
@@ -83,68 +94,103 @@ dt_estimate estimate_stable_dt(const model<Real>& src, const dt_options& opt, ex
     out.assign(3 * n, 0);
     if (ymax == 0) return;
     const double eps = 1e-7 * m.D / ymax;
-    forces_at(y, eps, fxp, fyp, tqp);
-    forces_at(y, -eps, fxm, fym, tqm);
+    forces_at(&y, eps, fx, fy, tq);
     for (std::size_t i = 0; i < n; ++i) {
-      out[3 * i] = -sm[3 * i] * (fxp[i] - fxm[i]) / (2 * eps);
-      out[3 * i + 1] = -sm[3 * i + 1] * (fyp[i] - fym[i]) / (2 * eps);
-      out[3 * i + 2] = -sm[3 * i + 2] * (tqp[i] - tqm[i]) / (2 * eps);
+      out[3 * i] = -sm[3 * i] * (fx[i] - f0x[i]) / eps;
+      out[3 * i + 1] = -sm[3 * i + 1] * (fy[i] - f0y[i]) / eps;
+      out[3 * i + 2] = -sm[3 * i + 2] * (tq[i] - t0q[i]) / eps;
     }
   };
-  // Lanczos on S K S (S = diag(sm)): the largest eigenvalue and the steps used
-  auto lanczos = [&](int& it) {
-  std::mt19937_64 rng(opt.seed);
-  std::uniform_real_distribution<double> U(-1, 1);
-  std::vector<double> v(3 * n), vprev(3 * n, 0), w(3 * n);
-  double nrm = 0;
-  for (auto& a : v) {
-    a = U(rng);
-    nrm += a * a;
-  }
-  for (auto& a : v) a /= std::sqrt(nrm);
-  std::vector<double> alpha, beta;
-  double top = 0, top_prev = -1;
-  int calm = 0;
-  for (it = 0; it < opt.max_iterations; ++it) {
-    apply(v, w);
-    double a = 0;
-    for (std::size_t d = 0; d < 3 * n; ++d) a += w[d] * v[d];
-    const double bprev = beta.empty() ? 0 : beta.back();
-    double b = 0;
-    for (std::size_t d = 0; d < 3 * n; ++d) {
-      w[d] -= a * v[d] + bprev * vprev[d];
-      b += w[d] * w[d];
+  // Lanczos on S K S (S = diag(sm)): the largest Ritz value, the steps used
+  // and, when `ritz` is given, its Ritz vector (the basis kept in float: it
+  // only seeds the next solve). `start` seeds the first Lanczos vector
+  // (random when null).
+  auto lanczos = [&](int& it, int max_it, const std::vector<double>* start,
+                     std::vector<double>* ritz) {
+    const std::size_t N = 3 * n;
+    std::vector<double> v(N), vprev(N, 0), w(N);
+    std::mt19937_64 rng(opt.seed);
+    std::uniform_real_distribution<double> U(-1, 1);
+    double nrm = 0;
+    for (auto& a : v) {
+      a = U(rng);
+      nrm += a * a;
     }
-    b = std::sqrt(b);
-    alpha.push_back(a);
-    const int kk = int(alpha.size());
-    Eigen::VectorXd diag(kk), sub(std::max(kk - 1, 1));
-    for (int q = 0; q < kk; ++q) diag[q] = alpha[std::size_t(q)];
-    for (int q = 0; q + 1 < kk; ++q) sub[q] = beta[std::size_t(q)];
+    if (start) {  // the seed plus a tenth of the random vector, so every region is explored
+      double ns = 0;
+      for (double a : *start) ns += a * a;
+      const double cs = 1 / std::sqrt(ns), cr = 0.1 / std::sqrt(nrm);
+      for (std::size_t d = 0; d < N; ++d) v[d] = cs * (*start)[d] + cr * v[d];
+      nrm = 0;
+      for (double a : v) nrm += a * a;
+    }
+    for (auto& a : v) a /= std::sqrt(nrm);
+    const int min_it = start ? std::min(max_it, 30) : 0;
+    std::vector<float> basis;
+    if (ritz) basis.reserve(std::size_t(max_it) * N);
+    std::vector<double> alpha, beta;
+    double top = 0, top_prev = -1;
+    int calm = 0;
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es;
-    es.computeFromTridiagonal(diag, sub.head(std::max(kk - 1, 0)), Eigen::EigenvaluesOnly);
-    top = es.eigenvalues().maxCoeff();
-    if (top_prev > 0 && std::abs(top - top_prev) < opt.tolerance * top) {
-      if (++calm >= 3) {
+    for (it = 0; it < max_it; ++it) {
+      if (ritz) basis.insert(basis.end(), v.begin(), v.end());
+      apply(v, w);
+      double a = 0;
+      for (std::size_t d = 0; d < N; ++d) a += w[d] * v[d];
+      const double bprev = beta.empty() ? 0 : beta.back();
+      double b = 0;
+      for (std::size_t d = 0; d < N; ++d) {
+        w[d] -= a * v[d] + bprev * vprev[d];
+        b += w[d] * w[d];
+      }
+      b = std::sqrt(b);
+      alpha.push_back(a);
+      const int kk = int(alpha.size());
+      Eigen::VectorXd diag(kk), sub(std::max(kk - 1, 1));
+      for (int q = 0; q < kk; ++q) diag[q] = alpha[std::size_t(q)];
+      for (int q = 0; q + 1 < kk; ++q) sub[q] = beta[std::size_t(q)];
+      es.computeFromTridiagonal(diag, sub.head(std::max(kk - 1, 0)), Eigen::EigenvaluesOnly);
+      top = es.eigenvalues().maxCoeff();
+      bool stop = false;
+      if (top_prev > 0 && std::abs(top - top_prev) < opt.tolerance * top) {
+        stop = ++calm >= 3 && it + 1 >= min_it;
+      } else {
+        calm = 0;
+      }
+      top_prev = top;
+      if (stop || b < 1e-300) {
         ++it;
         break;
       }
-    } else {
-      calm = 0;
+      beta.push_back(b);
+      vprev.swap(v);
+      for (std::size_t d = 0; d < N; ++d) v[d] = w[d] / b;
     }
-    top_prev = top;
-    if (b < 1e-300) {
-      ++it;
-      break;
+    if (ritz) {
+      const int kk = int(alpha.size());
+      Eigen::VectorXd diag(kk), sub(std::max(kk - 1, 1));
+      for (int q = 0; q < kk; ++q) diag[q] = alpha[std::size_t(q)];
+      for (int q = 0; q + 1 < kk; ++q) sub[q] = beta[std::size_t(q)];
+      es.computeFromTridiagonal(diag, sub.head(std::max(kk - 1, 0)), Eigen::ComputeEigenvectors);
+      Eigen::Index top_i = 0;
+      es.eigenvalues().maxCoeff(&top_i);
+      ritz->assign(N, 0);
+      for (int q = 0; q < kk; ++q) {
+        const double c = es.eigenvectors()(q, top_i);
+        const float* bq = basis.data() + std::size_t(q) * N;
+        for (std::size_t d = 0; d < N; ++d) (*ritz)[d] += c * double(bq[d]);
+      }
     }
-    beta.push_back(b);
-    vprev.swap(v);
-    for (std::size_t d = 0; d < 3 * n; ++d) v[d] = w[d] / b;
-  }
-  return top;
+    return top;
   };
+  // The basis of a solve that returns its Ritz vector is kept (float); above
+  // this size the damped estimate seeds from random vectors instead.
+  const bool keep_basis = double(3 * n) * opt.max_iterations * sizeof(float) <= 1024.0 * 1024 * 1024;
+  const bool damped = m.damped();
+  std::vector<double> xr;  // the top Ritz vector (scaled coordinates) of the last solve
   int it = 0;
-  const double top = lanczos(it);
+  const double top =
+      lanczos(it, opt.max_iterations, nullptr, damped && keep_basis ? &xr : nullptr);
   dt_estimate e;
   e.omega_max = std::sqrt(std::max(top, 0.0));
   e.safety = opt.safety;
@@ -160,56 +206,94 @@ dt_estimate estimate_stable_dt(const model<Real>& src, const dt_options& opt, ex
   // (2/w)(sqrt(1 + xi^2) - xi), xi = a2 h w / 2 (method spec), i.e. the
   // condition dt^2/4 w^2 + dt (a2 h / 2) w^2 <= 1. With particle-wise h the
   // same condition for the whole system reads
-  //   lambda_max( S K S ) <= 1,  S^2 = M^-1 (dt^2/4 + dt beta_i / 2),
-  // (beta_i = a2 h_i), which reduces to the modal formula for uniform h and
-  // lets a lightly damped stiff layer keep a larger step than the worst h at
-  // the global omega_max would. It is solved for dt by regula falsi with
-  // Lanczos; the mass part (alpha = a1 h) is centred (kernels.hpp) and does
-  // not lower the limit; boundary dashpots are centred too. xi and the
-  // factor reported are those of the uniform-h_max bound, the starting
-  // bracket.
+  //   lambda(dt) = lambda_max( S K S ) <= 1,  S^2 = M^-1 d(dt),
+  //   d_i(dt) = dt^2/4 + dt beta_i / 2  (beta_i = a2 h_i),
+  // which reduces to the modal formula for uniform h and lets a lightly
+  // damped stiff layer keep a larger step than the worst h at the global
+  // omega_max would. The mass part (alpha = a1 h) is centred (kernels.hpp)
+  // and does not lower the limit; boundary dashpots are centred too. xi and
+  // the factor reported are those of the uniform-h_max bound.
+  //
+  // lambda(dt) = 1 is solved by an eigenvector iteration: for the top Ritz
+  // vector x of the last solve, y = S x is a mode shape whose Rayleigh
+  // quotient at any dt,
+  //   q_y(dt) = y^T K y / sum_d m_d y_d^2 / d_i(dt)  (<= lambda(dt)),
+  // costs no force evaluation (y^T K y = theta ||x||^2 / ... from the solve).
+  // The dt with q_y(dt) = 1 is at or above the limit; a Lanczos solve there,
+  // seeded with x, gives lambda and the next shape. dt falls to the limit in
+  // a few solves; the result is divided by the last lambda (> 1 by at most
+  // the tolerance) so that the step returned is on the stable side.
   e.dt_undamped = e.dt_limit;
-  if (m.damped() && e.omega_max > 0) {
+  if (damped && e.omega_max > 0) {
     double hmax = 0;
     for (const material& mt : m.materials) hmax = std::max(hmax, mt.damping);
     e.xi = m.rayleigh_a2 * hmax * e.omega_max / 2;
     const double dt_u = 2 / e.omega_max;
-    auto g = [&](double dt) {  // lambda_max - 1 at dt
+    std::vector<double> md(3 * n);  // mass per dof
+    for (std::size_t i = 0; i < n; ++i) {
+      // fixed particles (inverse mass 0) take no part: their y is 0
+      md[3 * i] = md[3 * i + 1] = m.inv_m[i] > 0 ? 1 / m.inv_m[i] : 0;
+      md[3 * i + 2] = m.inv_i[i] > 0 ? 1 / m.inv_i[i] : 0;
+    }
+    auto dfun = [&](std::size_t i, double dt) { return dt * dt / 4 + dt * m.damp_beta[i] / 2; };
+    auto scale_for = [&](double dt) {
       for (std::size_t i = 0; i < n; ++i) {
-        const double d = dt * dt / 4 + dt * m.damp_beta[i] / 2;
+        const double d = dfun(i, dt);
         sm[3 * i] = sm[3 * i + 1] = std::sqrt(m.inv_m[i] * d);
         sm[3 * i + 2] = std::sqrt(m.inv_i[i] * d);
       }
-      int its = 0;
-      const double l = lanczos(its);
-      e.iterations += its;
-      return l - 1;
     };
-    double a = dt_u * (std::sqrt(1 + e.xi * e.xi) - e.xi), b = dt_u;
-    double fa = g(a), fb = g(b);
-    int side = 0;
-    for (int q = 0; q < 12 && fa < 0 && fb > 0 && (b - a) > 1e-3 * a; ++q) {
-      const double c2 = (a * fb - b * fa) / (fb - fa);
-      const double fc = g(c2);
-      if (fc <= 0 && fc > -2e-3) {  // stable, within 2e-3 of the limit
-        a = c2;
-        fa = fc;
-        break;
-      }
-      if (fc < 0) {
-        a = c2;
-        fa = fc;
-        if (side == -1) fb /= 2;  // Illinois
-        side = -1;
-      } else {
-        b = c2;
-        fb = fc;
-        if (side == 1) fa /= 2;
-        side = 1;
+    const double lo_bound = dt_u * (std::sqrt(1 + e.xi * e.xi) - e.xi);  // uniform h_max
+    double dt = lo_bound, lam = 0;
+    if (!xr.empty()) {
+      // shape of the undamped top mode at d = 1 (sm = sqrt(M^-1)): y = sm x
+      std::vector<double> ys(3 * n);
+      double th = top;
+      for (int round = 0; round < 8; ++round) {
+        double xx = 0, yky_over = 0;
+        for (std::size_t d = 0; d < 3 * n; ++d) {
+          ys[d] = sm[d] * xr[d];
+          xx += xr[d] * xr[d];
+        }
+        yky_over = th * xx;  // y^T K y = x^T (S K S) x ~ theta ||x||^2
+        // q_y(t) = 1: sum_d m_d y_d^2 / d_i(t) = y^T K y, decreasing in t
+        auto rhs = [&](double t) {
+          double s2 = 0;
+          for (std::size_t i = 0; i < n; ++i) {
+            const double inv_d = 1 / dfun(i, t);
+            s2 += (md[3 * i] * ys[3 * i] * ys[3 * i] + md[3 * i + 1] * ys[3 * i + 1] * ys[3 * i + 1] +
+                   md[3 * i + 2] * ys[3 * i + 2] * ys[3 * i + 2]) * inv_d;
+          }
+          return s2 - yky_over;
+        };
+        double a = lo_bound * 0.5, b = dt_u * 1.01;
+        if (rhs(a) <= 0 || rhs(b) >= 0) break;  // no root in the bracket: fall back below
+        for (int q = 0; q < 80 && (b - a) > 1e-12 * b; ++q) {
+          const double c2 = 0.5 * (a + b);
+          (rhs(c2) > 0 ? a : b) = c2;
+        }
+        const double dt_new = a;  // q_y(a) <= 1 (a on the stable side of this shape's root)
+        scale_for(dt_new);
+        std::vector<double> start(3 * n);
+        for (std::size_t d = 0; d < 3 * n; ++d) start[d] = sm[d] > 0 ? ys[d] / sm[d] : 0;
+        int its = 0;
+        lam = lanczos(its, std::min(opt.max_iterations, 60), &start, keep_basis ? &xr : nullptr);
+        e.iterations += its;
+        th = lam;
+        const double change = std::abs(dt_new - dt) / dt_new;
+        dt = dt_new;
+        if (lam <= 1 + 1e-3 || change < 1e-4) break;
       }
     }
-    // a: the largest step found with lambda_max <= 1 (within 2e-3 below it: dt within
-    // about 1e-3 of the limit, on the stable side)
+    if (lam <= 0) {  // no usable shape: the uniform-h_max bound, checked
+      dt = lo_bound;
+      scale_for(dt);
+      int its = 0;
+      lam = lanczos(its, opt.max_iterations, nullptr, nullptr);
+      e.iterations += its;
+    }
+    // lambda(dt) grows at least linearly in dt: dt / lambda is at or below the limit
+    const double a = lam > 1 ? dt / lam : dt;
     e.dt_limit = opt.safety * a;
     e.damping_factor = a / dt_u;
   }

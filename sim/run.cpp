@@ -116,11 +116,15 @@ run_result run_typed(const scene& sc, const run_options& opt) {
   }
   model<Real> m = build_lattice<Real>(spec);
   m.set_rayleigh(sc.f1_hz, sc.f2_hz);
+  const auto since = [](std::chrono::steady_clock::time_point a) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+  };
 
   run_result res;
   res.particles = m.particles();
   res.damped = m.damped();
   res.kernels = std::string(isa_name(opt.kernels));
+  res.lattice_seconds = since(t_setup);
 
   // base boundary
   std::vector<viscous_boundary> bounds;
@@ -144,7 +148,9 @@ run_result run_typed(const scene& sc, const run_options& opt) {
   }
 
   tbb_executor ex(opt.threads);
+  const auto t_dt = std::chrono::steady_clock::now();
   res.limit = estimate_stable_dt(m, {}, &ex);
+  res.dt_seconds = since(t_dt);
   const int per_sample = int(std::ceil(sc.sample_dt / (sc.dt_factor * res.limit.dt_limit) - 1e-9));
   const double dt = sc.sample_dt / std::max(per_sample, 1);
   res.dt = dt;
@@ -208,17 +214,17 @@ run_result run_typed(const scene& sc, const run_options& opt) {
     out->add_snapshot(t, f);
   };
 
-  res.setup_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
+  res.setup_seconds = since(t_setup);
   if (opt.progress)
     std::fprintf(stderr,
                  "mpsquake run: %s: %zu particles (%s, %s kernels, %u threads), %zu boundary "
                  "particles, damping %s\n  %s\n  dt = %.6g s (%.3f of dt_limit %.6g s), %zu steps "
-                 "for %.3g s; setup %.1f s\n",
+                 "for %.3g s; setup %.1f s (particles %.1f s, step estimate %.1f s)\n",
                  sc.name.c_str(), res.particles, sizeof(Real) == 8 ? "double" : "float",
                  res.kernels.c_str(), ex.concurrency(), res.boundary_particles,
                  res.damped ? "on" : "off", res.limit.report().c_str(), dt, dt / res.limit.dt_limit,
-                 res.limit.dt_limit, total_steps, sc.duration, res.setup_seconds);
+                 res.limit.dt_limit, total_steps, sc.duration, res.setup_seconds,
+                 res.lattice_seconds, res.dt_seconds);
 
   const bool tty = isatty(2) != 0;
   const auto t0 = std::chrono::steady_clock::now();
