@@ -538,6 +538,8 @@ model<Real> build_from_points(std::span<const point2> pts, std::span<const int> 
 lattice_sites lattice_points(const lattice_spec& s) {
   if (!(s.D > 0)) bad("lattice.D", "expected a spacing > 0 m");
   if (s.domain.vertices.size() < 3) bad("domain", "a polygon of at least 3 vertices expected");
+  if (!(std::abs(s.offset_x) < s.D && std::abs(s.offset_y) < s.D))
+    bad("lattice.offset", "expected a shift |offset| < D");
   double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
   for (auto v : s.domain.vertices) {
     xmin = std::min(xmin, v.x);
@@ -555,7 +557,7 @@ lattice_sites lattice_points(const lattice_spec& s) {
   const long j0 = long(std::floor(ymin / s.D)) - 1, j1 = long(std::ceil(ymax / s.D)) + 1;
   for (long j = j0; j <= j1; ++j)
     for (long i = i0; i <= i1; ++i) {
-      const point2 p{s.D / 2 + double(i) * s.D, s.D / 2 + double(j) * s.D};
+      const point2 p{s.D / 2 + double(i) * s.D + s.offset_x, s.D / 2 + double(j) * s.D + s.offset_y};
       if (!s.domain.contains(p)) continue;
       int k = s.default_material;
       for (const region& r : s.regions)
@@ -604,7 +606,7 @@ model<Real> build_lattice(const lattice_spec& s) {
         for (long li = 0; li < TW; ++li) {
           const long i = imin + t.second[0] * TW + li, j = jmin + t.second[1] * TH + lj;
           const auto it = where.find(key(i, j));
-          tp.push_back({s.D / 2 + double(i) * s.D, s.D / 2 + double(j) * s.D});
+          tp.push_back({s.D / 2 + double(i) * s.D + s.offset_x, s.D / 2 + double(j) * s.D + s.offset_y});
           tm.push_back(it == where.end() ? s.default_material : mi[it->second]);
           hole.push_back(it == where.end());
           src.push_back(it == where.end() ? std::size_t(-1) : it->second);

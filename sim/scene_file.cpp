@@ -751,9 +751,17 @@ scene read_scene(const ctx& c, const toml::table& doc) {
 
   // lattice
   const table_in lat(c, root.table("lattice", "a [lattice] table"), "lattice", "[lattice]",
-                     {"D", "re_over_D", "precision"});
+                     {"D", "re_over_D", "precision", "offset_m"});
   s.D = lat.number("D", "a lattice spacing (number, m)");
   if (!(s.D > 0)) lat.bad("D", "a lattice spacing D > 0 m", num(s.D));
+  if (const toml::node* on = lat.find("offset_m")) {
+    const point2 o = read_point(c, *on, lat.key("offset_m"));
+    if (!(std::abs(o.x) < s.D && std::abs(o.y) < s.D))
+      lat.bad("offset_m", "a lattice shift [dx, dy] with |dx|, |dy| < D = " + num(s.D) + " m",
+              "[" + num(o.x) + ", " + num(o.y) + "]");
+    s.offset_x = o.x;
+    s.offset_y = o.y;
+  }
   s.re_over_D = lat.number("re_over_D", "an influence radius in units of D (number)");
   if (!(s.re_over_D > 1 && s.re_over_D < 8)) {
     const std::string hint =

@@ -68,7 +68,11 @@ struct region {
 struct lattice_spec {
   double D = 1;            ///< lattice spacing = particle diameter (m)
   double re_over_D = 2.1;  ///< influence radius re / D (2.1: 12 neighbours, 3.1: 28)
-  polygon domain;          ///< lattice centres (D/2 + i D, D/2 + j D) kept inside it
+  polygon domain;          ///< lattice centres (D/2 + i D + offset_x, D/2 + j D + offset_y) kept inside it
+  /// Shift of the lattice (m, |offset| < D): which sites fall on the
+  /// domain's edges. A site on an edge is inside.
+  double offset_x = 0;
+  double offset_y = 0;
   std::vector<material> materials;
   std::vector<region> regions;
   int default_material = 0;

@@ -535,6 +535,28 @@ TEST_CASE("lattice: D, re, precision", "[scene][validate]") {
                {"lattice.re_over_D: expected an influence radius 1 < re/D < 8, got 1"});
   expect_error(edit(mini, "re_over_D = 2.1", "re_over_D = 2.1\nprecision = \"single\""),
                {"lattice.precision: expected \"double\" or \"float\", got \"single\""});
+  expect_error(edit(mini, "re_over_D = 2.1", "re_over_D = 2.1\noffset_m = [1, 0]"),
+               {"lattice.offset_m: expected a lattice shift [dx, dy] with |dx|, |dy| < D = 1 m, got [1, 0]"});
+  expect_error(edit(mini, "re_over_D = 2.1", "re_over_D = 2.1\noffset_m = [0.5]"),
+               {"lattice.offset_m: expected a point [x, y]"});
+}
+
+TEST_CASE("lattice.offset_m shifts every centre", "[scene]") {
+  const scene a = parse_scene(mini, "t.toml", {});
+  const scene b = parse_scene(edit(mini, "re_over_D = 2.1", "re_over_D = 2.1\noffset_m = [0.5, -0.25]"),
+                              "t.toml", {});
+  CHECK(b.lattice.offset_x == 0.5);
+  CHECK(b.lattice.offset_y == -0.25);
+  const lattice_sites pa = lattice_points(a.lattice), pb = lattice_points(b.lattice);
+  REQUIRE(!pb.points.empty());
+  for (std::size_t q = 0; q < pb.points.size(); ++q) {
+    // every site of b is a site of a's lattice moved by the offset, inside the domain
+    const double i = (pb.points[q].x - 0.5 - 0.5) / a.lattice.D, j = (pb.points[q].y - 0.5 + 0.25) / a.lattice.D;
+    CHECK(std::abs(i - std::round(i)) < 1e-12);
+    CHECK(std::abs(j - std::round(j)) < 1e-12);
+    CHECK(b.lattice.domain.contains(pb.points[q]));
+  }
+  CHECK(pa.points.size() != pb.points.size());  // the 0.5 m shift puts a column on each side edge
 }
 
 TEST_CASE("geometry: polygons", "[scene][validate]") {
