@@ -150,14 +150,19 @@ run_result run_failure_typed(const scene& sc, const run_options& opt) {
   if (!opt.out.empty())
     out = open_result_writer(sc, opt, m, res.kernels, ex.concurrency(), dt, res.limit.dt_limit, rpts,
                              real);
-  std::vector<double> f_ux, f_uy, f_vx, f_vy, f_th, f_p, f_nan;
+  std::vector<double> f_ux, f_uy, f_vx, f_vy, f_th, f_p, f_sxx, f_syy, f_sxy;
+  std::vector<double> sxx(m.n), syy(m.n), sxy(m.n);
   std::vector<std::int32_t> f_broken;
   auto snapshot = [&](double t) {
     if (!out) return;
     index_real();
     failure_pressure_pass<Real>(opt.kernels, m.neighbours(), sol.bonds(), m.material_data(),
                                 m.state(), m.coeffs(), m.p.data(), 0, m.stride);
-    for (auto* a : {&f_ux, &f_uy, &f_vx, &f_vy, &f_th, &f_p}) a->clear();
+    sxx.resize(m.n);
+    syy.resize(m.n);
+    sxy.resize(m.n);
+    sol.virial_stress(sxx.data(), syy.data(), sxy.data());
+    for (auto* a : {&f_ux, &f_uy, &f_vx, &f_vy, &f_th, &f_p, &f_sxx, &f_syy, &f_sxy}) a->clear();
     const auto st = m.state();
     for (std::size_t i : real) {
       f_ux.push_back(double(st.ux[i]));
@@ -166,16 +171,16 @@ run_result run_failure_typed(const scene& sc, const run_options& opt) {
       f_vy.push_back(double(m.vy[i]));
       f_th.push_back(double(st.th[i]));
       f_p.push_back(double(m.p[i]));
+      f_sxx.push_back(sxx[i]);
+      f_syy.push_back(syy[i]);
+      f_sxy.push_back(sxy[i]);
     }
-    // the virial stress of the elastic runs assumes every bond intact: not
-    // written for a scene with failure (NaN; p counts the intact bonds)
-    f_nan.assign(real.size(), std::numeric_limits<double>::quiet_NaN());
     f_broken.clear();
     for (auto [i, j] : sol.broken_pairs()) {
       f_broken.push_back(pos_of[std::size_t(i)]);
       f_broken.push_back(pos_of[std::size_t(j)]);
     }
-    snapshot_fields f{f_ux, f_uy, f_vx, f_vy, f_th, f_p, f_nan, f_nan, f_nan, f_broken, true};
+    snapshot_fields f{f_ux, f_uy, f_vx, f_vy, f_th, f_p, f_sxx, f_syy, f_sxy, f_broken, true};
     out->add_snapshot(t, f);
   };
 

@@ -156,6 +156,13 @@ class failure_solver {
   /// faster than the bound.
   void check_state() const;
 
+  /// Virial stress of each particle (Pa, index order, n entries each) from
+  /// the forces of its intact bonds and its contacts at the current state,
+  /// sigma_i = sum_j r_ij (x) f_ij / (2 D^2), as virial_stress for an intact
+  /// body. The pressures m.p must be those of the current state
+  /// (failure_pressure_pass). Walls are external and not included.
+  void virial_stress(double* sxx, double* syy, double* sxy);
+
   bond_state_view<Real> bonds();
   contact_view<Real> contacts();
   strength_view<Real> strength() const;

@@ -6,12 +6,14 @@
 // particles, and leaves its output readable.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 
+#include "mpsquake/diagnostics.hpp"
 #include "mpsquake/executor.hpp"
 #include "mpsquake/failure_solver.hpp"
 #include "mpsquake/run.hpp"
@@ -305,5 +307,77 @@ TEST_CASE("the failure step is bitwise the same for 1, 2 and 4 threads and the s
     INFO(t << " threads");
     REQUIRE(got.size() == ref.size());
     CHECK(std::memcmp(got.data(), ref.data(), got.size() * sizeof(double)) == 0);
+  }
+}
+
+TEST_CASE("the virial stress of a failure body: the elastic one while intact; finite and from "
+          "contacts only once the bonds are broken", "[stress]") {
+  tbb_executor ex(2);
+  std::vector<double> a, b, c, ea, eb, ec;
+  auto stress = [&](failure_solver<double>& sol, model<double>& m) {
+    failure_pressure_pass<double>(best_isa(), m.neighbours(), sol.bonds(), m.material_data(),
+                                  m.state(), m.coeffs(), m.p.data(), 0, m.stride);
+    a.assign(m.n, 0);
+    b.assign(m.n, 0);
+    c.assign(m.n, 0);
+    sol.virial_stress(a.data(), b.data(), c.data());
+  };
+  {  // intact (unbreakable) and deformed: the same as the elastic virial stress
+    model<double> m = build_lattice<double>(soil_block(10, 10, 1e12, 30));
+    explode(m, 5, 5, 5, 0.05, 0.02);
+    const dt_estimate lim = estimate_stable_dt(m);
+    failure_solver<double> sol(m, 0.5 * lim.dt_limit, lim, ex);
+    sol.step(200);
+    stress(sol, m);
+    ea.assign(m.n, 0);
+    eb.assign(m.n, 0);
+    ec.assign(m.n, 0);
+    virial_stress(m, ea.data(), eb.data(), ec.data());
+    double smax = 0, dmax = 0;
+    for (std::size_t i = 0; i < m.n; ++i) {
+      smax = std::max({smax, std::abs(ea[i]), std::abs(eb[i]), std::abs(ec[i])});
+      dmax = std::max({dmax, std::abs(a[i] - ea[i]), std::abs(b[i] - eb[i]), std::abs(c[i] - ec[i])});
+    }
+    std::printf("virial stress, intact failure body vs elastic: max |s| %.4g Pa, max difference %.3g Pa\n",
+                smax, dmax);
+    CHECK(smax > 1e3);
+    CHECK(dmax <= 1e-9 * smax);
+  }
+  {  // no cohesion, thrown into walls: bonds break, contacts form
+    model<double> m = build_lattice<double>(soil_block(10, 10, 0, 30));
+    explode(m, 5, 5, 5, 20, 3);
+    const dt_estimate lim = estimate_stable_dt(m);
+    failure_solver<double> sol(m, 0.5 * lim.dt_limit, lim, ex);
+    sol.add_wall(-1, 0, 1, 0, 30);
+    sol.add_wall(11, 0, -1, 0, 30);
+    sol.add_wall(0, -1, 0, 1, 30);
+    sol.add_wall(0, 11, 0, -1, 30);
+    std::int64_t contacts = 0;
+    for (int k = 0; k < 40 && contacts < 50; ++k) {
+      sol.step(20);
+      contacts = sol.stats().contacts;
+    }
+    REQUIRE(contacts >= 50);
+    stress(sol, m);
+    const auto cv = sol.contacts();
+    const auto bs = sol.bonds();
+    std::size_t loaded = 0, alone = 0;
+    for (std::size_t i = 0; i < m.n; ++i) {
+      REQUIRE(std::isfinite(a[i]));
+      REQUIRE(std::isfinite(b[i]));
+      REQUIRE(std::isfinite(c[i]));
+      bool bonded = false;
+      for (int k = 0; k < m.slots; ++k) bonded = bonded || bs.w[std::size_t(k) * m.stride + i] > 0;
+      if (!bonded && cv.count[i] == 0) {  // neither bonds nor contacts: no stress
+        ++alone;
+        CHECK(a[i] == 0);
+        CHECK(b[i] == 0);
+        CHECK(c[i] == 0);
+      }
+      if (!bonded && cv.count[i] > 0 && (a[i] != 0 || b[i] != 0)) ++loaded;
+    }
+    std::printf("  broken body: %lld contacts; %zu particles stressed by contacts only, %zu free\n",
+                (long long)contacts, loaded, alone);
+    CHECK(loaded > 0);
   }
 }
