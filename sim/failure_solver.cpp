@@ -2,6 +2,8 @@
 // mpsquake/failure_solver.hpp).
 #include "mpsquake/failure_solver.hpp"
 
+#include <tbb/flow_graph.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -76,6 +78,12 @@ failure_solver<Real>::failure_solver(model<Real>& m, double dt, const dt_estimat
       failure_force_pass<Real>(ki, nv, bs, st, mv, sv, pc, m_.p.data(), {}, {}, {}, g, b, e);
     });
   }
+}
+
+template <class Real>
+failure_solver<Real>::~failure_solver() {
+  if (graph_)
+    if (auto* t = dynamic_cast<tbb_executor*>(&ex_)) t->run([&] { graph_.reset(); });
 }
 
 template <class Real>
@@ -395,109 +403,207 @@ void failure_solver<Real>::resort() {
   ++stats_.resorts;
 }
 
+// The step is a chain of nodes, each a pass over every particle that
+// needs the previous one complete: candidates (Verlet list, re-sort) ->
+// pressure -> force (failure update + bond forces) -> contacts -> walls ->
+// integrate -> counts. With a tbb_executor they are the continue_nodes of a
+// oneTBB flow graph built once per solver (as the elastic step's); with any
+// other executor the same functions run in order. Each node times itself.
+template <class Real>
+struct failure_solver<Real>::graph {
+  tbb::flow::graph g;
+  std::vector<std::unique_ptr<tbb::flow::continue_node<tbb::flow::continue_msg>>> nodes;
+  explicit graph(failure_solver& s) {
+    void (failure_solver::*fn[])() = {&failure_solver::node_candidates, &failure_solver::node_pressure,
+                                      &failure_solver::node_force,      &failure_solver::node_contacts,
+                                      &failure_solver::node_walls,      &failure_solver::node_integrate,
+                                      &failure_solver::node_counts};
+    for (auto f : fn)
+      nodes.push_back(std::make_unique<tbb::flow::continue_node<tbb::flow::continue_msg>>(
+          g, [&s, f](const tbb::flow::continue_msg&) { (s.*f)(); }));
+    for (std::size_t k = 1; k < nodes.size(); ++k) tbb::flow::make_edge(*nodes[k - 1], *nodes[k]);
+  }
+};
+
+namespace {
+struct lap_timer {
+  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+  double& acc;
+  explicit lap_timer(double& a) : acc(a) {}
+  ~lap_timer() { acc += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
+};
+}  // namespace
+
+template <class Real>
+void failure_solver<Real>::node_candidates() {
+  lap_timer t(timings_.candidates);
+  rebuild_candidates_if_needed();
+  // body force of step n: gravity and the frame's acceleration at t_n
+  const double ax = gx_ - (frame_ ? frame_->acceleration(time_) : 0.0);
+  const double ay = gy_;
+  body_ = {};
+  if (ax != 0 || ay != 0 || body_ax_ != 0 || body_ay_ != 0) {
+    body_.m = mass_.data();
+    body_.ax = Real(ax);
+    body_.ay = Real(ay);
+    body_.dax = Real(ax - body_ax_);
+    body_.day = Real(ay - body_ay_);
+  }
+  body_ax_ = ax;
+  body_ay_ = ay;
+}
+
+template <class Real>
+void failure_solver<Real>::node_pressure() {
+  lap_timer t(timings_.pressure);
+  const isa ki = opt_.kernels;
+  const neighbour_view<Real> nv = m_.neighbours();
+  const auto mv = m_.material_data();
+  const auto sv = m_.state();
+  const auto pc = m_.coeffs();
+  const auto bs = bonds();
+  Real* p = m_.p.data();
+  ex_.parallel_for(m_.stride, opt_.grain, [&](std::size_t b, std::size_t e) {
+    failure_pressure_pass<Real>(ki, nv, bs, mv, sv, pc, p, b, e);
+  });
+}
+
+template <class Real>
+void failure_solver<Real>::node_force() {
+  lap_timer t(timings_.force);
+  const isa ki = opt_.kernels;
+  const neighbour_view<Real> nv = m_.neighbours();
+  const auto mv = m_.material_data();
+  const auto sv = m_.state();
+  const auto pc = m_.coeffs();
+  const auto bs = bonds();
+  const auto st = strength();
+  const force_view<Real> f = m_.forces();
+  const Real* p = m_.p.data();
+  const force_view<Real> jump =
+      m_.damped() ? force_view<Real>{m_.gx_prev.data(), m_.gy_prev.data(), m_.gt_prev.data()}
+                  : force_view<Real>{};
+  const failure_counts<Real> counts{slipped_.data(), broken_.data()};
+  const body_force_view<Real> body = body_;
+  ex_.parallel_for(m_.stride, opt_.grain, [&](std::size_t b, std::size_t e) {
+    failure_force_pass<Real>(ki, nv, bs, st, mv, sv, pc, p, body, counts, jump, f, b, e);
+    for (std::size_t i = b; i < e; ++i) open_[i] += std::int32_t(broken_[i]);
+  });
+}
+
+template <class Real>
+void failure_solver<Real>::node_contacts() {
+  lap_timer t(timings_.contacts);
+  const neighbour_view<Real> nv = m_.neighbours();
+  const auto mv = m_.material_data();
+  const auto sv = m_.state();
+  const auto pc = m_.coeffs();
+  const auto st = strength();
+  const force_view<Real> f = m_.forces();
+  contact_geometry<Real> g;
+  g.x0 = m_.x0.data();
+  g.y0 = m_.y0.data();
+  g.real = real_.data();
+  g.fixed = fixed_.data();
+  g.bond_w = bonds_.w.data();
+  g.open = open_.data();
+  g.contact_distance = Real(opt_.contact_distance_over_D * m_.D);
+  g.re = Real(m_.re);
+  const contact_view<Real> cv = contacts();
+  ex_.parallel_for(m_.stride, opt_.grain, [&](std::size_t b, std::size_t e) {
+    contact_pass<Real>(cv, cand_, nv, g, st, mv, sv, pc, f, ccounts_.data(), b, e);
+  });
+}
+
+template <class Real>
+void failure_solver<Real>::node_walls() {
+  lap_timer t(timings_.walls);
+  if (!walls_.empty()) wall_forces(m_.forces());
+}
+
+template <class Real>
+void failure_solver<Real>::node_integrate() {
+  lap_timer t(timings_.integrate);
+  const isa ki = opt_.kernels;
+  // the integrate kernels with no bond slots (f is complete)
+  neighbour_view<Real> none = m_.neighbours();
+  none.slots = 0;
+  none.lattice_r0x = none.lattice_r0y = none.lattice_inv_r0 = nullptr;
+  none.runs = nullptr;
+  const auto mv = m_.material_data();
+  const auto sv = m_.state();
+  const auto pc = m_.coeffs();
+  const force_view<Real> f = m_.forces();
+  const Real* p = m_.p.data();
+  const auto vv = m_.velocities();
+  const auto out = m_.next_state();
+  const step_params<Real> sp{Real(dt_)};
+  if (m_.damped()) {
+    const damping_view<Real> d = m_.damping();
+    ex_.parallel_for(m_.stride, opt_.grain, [&](std::size_t b, std::size_t e) {
+      pressure_force_integrate_damped_pass<Real>(ki, none, mv, sv, pc, p, f, d, vv, out, sp, b, e);
+    });
+  } else {
+    ex_.parallel_for(m_.stride, opt_.grain, [&](std::size_t b, std::size_t e) {
+      pressure_force_integrate_pass<Real>(ki, none, mv, sv, pc, p, f, vv, out, sp, {}, b, e);
+    });
+  }
+  m_.swap_state();
+  ++steps_;
+  time_ = double(steps_) * dt_;
+}
+
+template <class Real>
+void failure_solver<Real>::node_counts() {
+  lap_timer t(timings_.counts);
+  const std::size_t S = m_.stride;
+  // the step's counts (exact integers; each bond and contact has two sides)
+  std::int64_t slip2 = 0, brk2 = 0, formed2 = 0, c2 = 0, over = 0;
+  for (std::size_t i = 0; i < m_.n; ++i) {
+    slip2 += std::int64_t(slipped_[i]);
+    brk2 += std::int64_t(broken_[i]);
+    formed2 += ccounts_[i];
+    over += ccounts_[3 * S + i];
+    c2 += ccount_[i];
+  }
+  stats_.slipping = slip2 / 2;
+  stats_.broken += brk2 / 2;
+  stats_.contacts_formed += formed2 / 2;
+  stats_.contact_overflow += over;
+  stats_.contacts = c2 / 2;
+}
+
 template <class Real>
 void failure_solver<Real>::step(std::size_t count) {
-  const std::size_t S = m_.stride;
-  const isa ki = opt_.kernels;
-  using clock = std::chrono::steady_clock;
-  auto lap = [](clock::time_point& t0, double& acc) {
-    const clock::time_point t1 = clock::now();
-    acc += std::chrono::duration<double>(t1 - t0).count();
-    t0 = t1;
-  };
+  auto* t = dynamic_cast<tbb_executor*>(&ex_);
+  if (t && !graph_) t->run([&] { graph_ = std::make_unique<graph>(*this); });
   for (std::size_t s = 0; s < count; ++s) {
-    clock::time_point tc = clock::now();
-    rebuild_candidates_if_needed();
-    lap(tc, timings_.candidates);
-    const neighbour_view<Real> nv = m_.neighbours();
-    const auto mv = m_.material_data();
-    const auto sv = m_.state();
-    const auto pc = m_.coeffs();
-    const auto bs = bonds();
-    const auto st = strength();
-    const force_view<Real> f = m_.forces();
-    Real* p = m_.p.data();
-    const bool damped = m_.damped();
-    const force_view<Real> jump =
-        damped ? force_view<Real>{m_.gx_prev.data(), m_.gy_prev.data(), m_.gt_prev.data()}
-               : force_view<Real>{};
-    // body force of step n: gravity and the frame's acceleration at t_n
-    const double ax = gx_ - (frame_ ? frame_->acceleration(time_) : 0.0);
-    const double ay = gy_;
-    body_force_view<Real> body;
-    if (ax != 0 || ay != 0 || body_ax_ != 0 || body_ay_ != 0) {
-      body.m = mass_.data();
-      body.ax = Real(ax);
-      body.ay = Real(ay);
-      body.dax = Real(ax - body_ax_);
-      body.day = Real(ay - body_ay_);
-    }
-    body_ax_ = ax;
-    body_ay_ = ay;
-    const failure_counts<Real> counts{slipped_.data(), broken_.data()};
-    ex_.parallel_for(S, opt_.grain, [&](std::size_t b, std::size_t e) {
-      failure_pressure_pass<Real>(ki, nv, bs, mv, sv, pc, p, b, e);
-    });
-    lap(tc, timings_.pressure);
-    ex_.parallel_for(S, opt_.grain, [&](std::size_t b, std::size_t e) {
-      failure_force_pass<Real>(ki, nv, bs, st, mv, sv, pc, p, body, counts, jump, f, b, e);
-      for (std::size_t i = b; i < e; ++i) open_[i] += std::int32_t(broken_[i]);
-    });
-    lap(tc, timings_.force);
-    contact_geometry<Real> g;
-    g.x0 = m_.x0.data();
-    g.y0 = m_.y0.data();
-    g.real = real_.data();
-    g.fixed = fixed_.data();
-    g.bond_w = bonds_.w.data();
-    g.open = open_.data();
-    g.contact_distance = Real(opt_.contact_distance_over_D * m_.D);
-    g.re = Real(m_.re);
-    const contact_view<Real> cv = contacts();
-    ex_.parallel_for(S, opt_.grain, [&](std::size_t b, std::size_t e) {
-      contact_pass<Real>(cv, cand_, nv, g, st, mv, sv, pc, f, ccounts_.data(), b, e);
-    });
-    lap(tc, timings_.contacts);
-    if (!walls_.empty()) wall_forces(f);
-    lap(tc, timings_.walls);
-    // integrate: the integrate kernels with no bond slots (f is complete)
-    neighbour_view<Real> none = nv;
-    none.slots = 0;
-    none.lattice_r0x = none.lattice_r0y = none.lattice_inv_r0 = nullptr;
-    none.runs = nullptr;
-    const auto vv = m_.velocities();
-    const auto out = m_.next_state();
-    const step_params<Real> sp{Real(dt_)};
-    if (damped) {
-      const damping_view<Real> d = m_.damping();
-      ex_.parallel_for(S, opt_.grain, [&](std::size_t b, std::size_t e) {
-        pressure_force_integrate_damped_pass<Real>(ki, none, mv, sv, pc, p, f, d, vv, out, sp, b, e);
-      });
+    if (t) {
+      try {
+        t->run([&] {
+          graph_->nodes.front()->try_put(tbb::flow::continue_msg());
+          graph_->g.wait_for_all();
+        });
+      } catch (...) {  // a node threw (an instability found by the candidates node): the
+                       // graph is cancelled; it is rebuilt if the caller steps on
+        t->run([&] { graph_.reset(); });
+        throw;
+      }
     } else {
-      ex_.parallel_for(S, opt_.grain, [&](std::size_t b, std::size_t e) {
-        pressure_force_integrate_pass<Real>(ki, none, mv, sv, pc, p, f, vv, out, sp, {}, b, e);
-      });
+      node_candidates();
+      node_pressure();
+      node_force();
+      node_contacts();
+      node_walls();
+      node_integrate();
+      node_counts();
     }
-    lap(tc, timings_.integrate);
-    m_.swap_state();
-    ++steps_;
-    time_ = double(steps_) * dt_;
-    // the step's counts (exact integers; each bond and contact has two sides)
-    std::int64_t slip2 = 0, brk2 = 0, formed2 = 0, c2 = 0, over = 0;
-    for (std::size_t i = 0; i < m_.n; ++i) {
-      slip2 += std::int64_t(slipped_[i]);
-      brk2 += std::int64_t(broken_[i]);
-      formed2 += ccounts_[i];
-      over += ccounts_[3 * S + i];
-      c2 += ccount_[i];
+    // outside the graph: an instability_error is thrown to the caller, not
+    // through the graph
+    if (opt_.check_interval && steps_ % opt_.check_interval == 0) {
+      lap_timer tc(timings_.counts);
+      check_state();
     }
-    stats_.slipping = slip2 / 2;
-    stats_.broken += brk2 / 2;
-    stats_.contacts_formed += formed2 / 2;
-    stats_.contact_overflow += over;
-    stats_.contacts = c2 / 2;
-    if (opt_.check_interval && steps_ % opt_.check_interval == 0) check_state();
-    lap(tc, timings_.counts);
   }
 }
 

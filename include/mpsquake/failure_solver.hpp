@@ -1,7 +1,9 @@
 // mpsquake/failure_solver.hpp: the time stepper of a scene with failure.
 //
 // One step runs these nodes, each a parallel loop over particle blocks
-// through the executor (docs/step-graph.md):
+// through the executor; with a tbb_executor they are a oneTBB flow graph
+// (a chain of continue_nodes), otherwise they run in order
+// (docs/step-graph.md):
 //
 //   [contact list]  only when some particle has moved more than skin/2
 //       |           since the last build: the Verlet list of never-bonded
@@ -100,6 +102,7 @@ class failure_solver {
                  failure_solver_options opt = {});
   failure_solver(const failure_solver&) = delete;
   failure_solver& operator=(const failure_solver&) = delete;
+  ~failure_solver();
 
   /// Pairs for which `unbonded(id_i, id_j)` is true start without a bond
   /// (w = 0, not counted as broken); they interact through contacts only,
@@ -168,6 +171,17 @@ class failure_solver {
   strength_view<Real> strength() const;
 
  private:
+  // the step's nodes (sim/failure_solver.cpp), in graph order
+  void node_candidates();
+  void node_pressure();
+  void node_force();
+  void node_contacts();
+  void node_walls();
+  void node_integrate();
+  void node_counts();
+  struct graph;
+  std::unique_ptr<graph> graph_;  ///< with a tbb_executor, built at the first step
+  body_force_view<Real> body_;    ///< body force of the step (node_candidates)
   void rebuild_candidates_if_needed();
   void resort();
   avector<Real> ux_sort_, uy_sort_;  ///< displacements at the last sort
