@@ -435,6 +435,23 @@ struct lap_timer {
 }  // namespace
 
 template <class Real>
+struct failure_solver<Real>::step_views {
+  neighbour_view<Real> nv;
+  material_view<Real> mv;
+  state_view<Real> sv;
+  pair_coeffs<Real> pc;
+  bond_state_view<Real> bs;
+  strength_view<Real> st;
+  force_view<Real> f;
+};
+
+template <class Real>
+typename failure_solver<Real>::step_views failure_solver<Real>::views_now() {
+  return {m_.neighbours(), m_.material_data(), m_.state(), m_.coeffs(), bonds(), strength(),
+          m_.forces()};
+}
+
+template <class Real>
 void failure_solver<Real>::node_candidates() {
   lap_timer t(timings_.candidates);
   rebuild_candidates_if_needed();
@@ -457,14 +474,10 @@ template <class Real>
 void failure_solver<Real>::node_pressure() {
   lap_timer t(timings_.pressure);
   const isa ki = opt_.kernels;
-  const neighbour_view<Real> nv = m_.neighbours();
-  const auto mv = m_.material_data();
-  const auto sv = m_.state();
-  const auto pc = m_.coeffs();
-  const auto bs = bonds();
+  const step_views v = views_now();
   Real* p = m_.p.data();
   ex_.parallel_for(m_.stride, opt_.grain, [&](std::size_t b, std::size_t e) {
-    failure_pressure_pass<Real>(ki, nv, bs, mv, sv, pc, p, b, e);
+    failure_pressure_pass<Real>(ki, v.nv, v.bs, v.mv, v.sv, v.pc, p, b, e);
   });
 }
 
@@ -472,13 +485,7 @@ template <class Real>
 void failure_solver<Real>::node_force() {
   lap_timer t(timings_.force);
   const isa ki = opt_.kernels;
-  const neighbour_view<Real> nv = m_.neighbours();
-  const auto mv = m_.material_data();
-  const auto sv = m_.state();
-  const auto pc = m_.coeffs();
-  const auto bs = bonds();
-  const auto st = strength();
-  const force_view<Real> f = m_.forces();
+  const step_views v = views_now();
   const Real* p = m_.p.data();
   const force_view<Real> jump =
       m_.damped() ? force_view<Real>{m_.gx_prev.data(), m_.gy_prev.data(), m_.gt_prev.data()}
@@ -486,7 +493,7 @@ void failure_solver<Real>::node_force() {
   const failure_counts<Real> counts{slipped_.data(), broken_.data()};
   const body_force_view<Real> body = body_;
   ex_.parallel_for(m_.stride, opt_.grain, [&](std::size_t b, std::size_t e) {
-    failure_force_pass<Real>(ki, nv, bs, st, mv, sv, pc, p, body, counts, jump, f, b, e);
+    failure_force_pass<Real>(ki, v.nv, v.bs, v.st, v.mv, v.sv, v.pc, p, body, counts, jump, v.f, b, e);
     for (std::size_t i = b; i < e; ++i) open_[i] += std::int32_t(broken_[i]);
   });
 }
@@ -494,12 +501,7 @@ void failure_solver<Real>::node_force() {
 template <class Real>
 void failure_solver<Real>::node_contacts() {
   lap_timer t(timings_.contacts);
-  const neighbour_view<Real> nv = m_.neighbours();
-  const auto mv = m_.material_data();
-  const auto sv = m_.state();
-  const auto pc = m_.coeffs();
-  const auto st = strength();
-  const force_view<Real> f = m_.forces();
+  const step_views v = views_now();
   contact_geometry<Real> g;
   g.x0 = m_.x0.data();
   g.y0 = m_.y0.data();
@@ -511,7 +513,7 @@ void failure_solver<Real>::node_contacts() {
   g.re = Real(m_.re);
   const contact_view<Real> cv = contacts();
   ex_.parallel_for(m_.stride, opt_.grain, [&](std::size_t b, std::size_t e) {
-    contact_pass<Real>(cv, cand_, nv, g, st, mv, sv, pc, f, ccounts_.data(), b, e);
+    contact_pass<Real>(cv, cand_, v.nv, g, v.st, v.mv, v.sv, v.pc, v.f, ccounts_.data(), b, e);
   });
 }
 

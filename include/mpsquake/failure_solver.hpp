@@ -179,6 +179,8 @@ class failure_solver {
   void node_walls();
   void node_integrate();
   void node_counts();
+  struct step_views;               ///< the views every node reads (sim/failure_solver.cpp)
+  step_views views_now();
   struct graph;
   std::unique_ptr<graph> graph_;  ///< with a tbb_executor, built at the first step
   body_force_view<Real> body_;    ///< body force of the step (node_candidates)
