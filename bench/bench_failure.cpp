@@ -139,7 +139,7 @@ void perturb_large(model<double>& m) {
 }
 
 // One model per (kind, N), built on first use and copied by each benchmark.
-enum class body_kind { small_general, small_lattice, failing, failing_lattice };
+enum class body_kind { small_general, small_lattice, failing };
 const model<double>& cached_body(body_kind k, block_size b) {
   static std::map<std::pair<int, std::size_t>, std::unique_ptr<model<double>>> cache;
   auto& slot = cache[{int(k), b.n()}];
@@ -154,9 +154,7 @@ const model<double>& cached_body(body_kind k, block_size b) {
         perturb_small(*slot);
         break;
       case body_kind::failing:
-      case body_kind::failing_lattice:
-        slot = std::make_unique<model<double>>(
-            block(b, failing_cohesion, k == body_kind::failing_lattice));
+        slot = std::make_unique<model<double>>(block(b, failing_cohesion, false));
         perturb_large(*slot);
         break;
     }
@@ -214,9 +212,8 @@ void BM_Elastic(benchmark::State& st, block_size b, bool lattice, unsigned threa
 }
 
 // failure on, nothing failing: the state stays the small elastic one
-void BM_FailureQuiet(benchmark::State& st, block_size b, bool shares, unsigned threads,
-                     bool lattice) {
-  model<double> m = cached_body(lattice ? body_kind::small_lattice : body_kind::small_general, b);
+void BM_FailureQuiet(benchmark::State& st, block_size b, bool shares, unsigned threads) {
+  model<double> m = cached_body(body_kind::small_general, b);
   failure_solver_options fo;
   fo.grain = grain;
   failure_solver<double> sol(m, block_dt(), block_limit(), exec(threads), fo);
@@ -238,14 +235,12 @@ void BM_FailureQuiet(benchmark::State& st, block_size b, bool shares, unsigned t
   st.counters["contacts"] = double(sol.stats().contacts);
   st.counters["candidate_builds"] = double(sol.stats().candidate_builds);
   if (shares) share_counters(st, t_start, sol.timings());
-  st.SetLabel(std::string(isa_name(best_isa())) + ", cohesion 1e12 Pa, no gravity" +
-              (lattice ? ", lattice layout" : ""));
+  st.SetLabel(std::string(isa_name(best_isa())) + ", cohesion 1e12 Pa, no gravity");
 }
 
 // actively failing: batches of `failing_batch` timed steps from the saved state
-void BM_Failing(benchmark::State& st, block_size b, bool shares, unsigned threads,
-                bool lattice) {
-  const model<double>& saved = cached_body(lattice ? body_kind::failing_lattice : body_kind::failing, b);
+void BM_Failing(benchmark::State& st, block_size b, bool shares, unsigned threads) {
+  const model<double>& saved = cached_body(body_kind::failing, b);
   failure_solver_options fo;
   fo.grain = grain;
   double sec = 0;
@@ -410,16 +405,10 @@ void register_all(bool centrifuge_scene) {
       const std::string tail = "/" + std::to_string(b.n()) + "/" + std::to_string(t);
       common(benchmark::RegisterBenchmark(("BM_StepScaling/elastic" + tail).c_str(), BM_Elastic, b, false, t));
       common(benchmark::RegisterBenchmark(("BM_StepScaling/elastic_lattice" + tail).c_str(), BM_Elastic, b, true, t));
-      common(benchmark::RegisterBenchmark(("BM_StepScaling/failure" + tail).c_str(), BM_FailureQuiet, b, false, t, false));
-      common(benchmark::RegisterBenchmark(("BM_StepScaling/failing" + tail).c_str(), BM_Failing, b, false, t, false));
-      // the same bodies in the lattice layout of the neighbour table: the
-      // failure kernels take the reference separations from its slot tables
-      common(benchmark::RegisterBenchmark(("BM_StepScaling/failure_lattice" + tail).c_str(),
-                                          BM_FailureQuiet, b, false, t, true));
-      common(benchmark::RegisterBenchmark(("BM_StepScaling/failing_lattice" + tail).c_str(),
-                                          BM_Failing, b, false, t, true));
-      common(benchmark::RegisterBenchmark(("BM_ContactShare/failure" + tail).c_str(), BM_FailureQuiet, b, true, t, false));
-      common(benchmark::RegisterBenchmark(("BM_ContactShare/failing" + tail).c_str(), BM_Failing, b, true, t, false));
+      common(benchmark::RegisterBenchmark(("BM_StepScaling/failure" + tail).c_str(), BM_FailureQuiet, b, false, t));
+      common(benchmark::RegisterBenchmark(("BM_StepScaling/failing" + tail).c_str(), BM_Failing, b, false, t));
+      common(benchmark::RegisterBenchmark(("BM_ContactShare/failure" + tail).c_str(), BM_FailureQuiet, b, true, t));
+      common(benchmark::RegisterBenchmark(("BM_ContactShare/failing" + tail).c_str(), BM_Failing, b, true, t));
     }
   if (!centrifuge_scene) return;
   for (unsigned t : {1u, 2u}) {

@@ -29,13 +29,6 @@ struct failure_body {
   //   u = (du + (sep - r0)) + (1 - cos) r0 + sin J^T r0
   // (for r0 = sep this is the elastic kernels' du + (1 - cos) r0 + sin J^T r0,
   // bitwise: sep - r0 = 0 and du + 0 = du).
-  // Lat: the neighbour table has the lattice layout, whose slot k is the
-  // same lattice vector for every particle: the reference separation and
-  // 1/|r0| are the slot's (nv.lattice_*), not loaded per bond. The bond state
-  // keeps the same values per bond (bond_state::from_model), so both paths
-  // give the same bits; the lattice path reads 3 of the 7 streams per slot
-  // less (28 instead of 52 bytes per bond in double).
-  template <bool Lat>
   static inline kin kinematics(const neighbour_view<Real>& nv, const bond_state_view<Real>& bs,
                                const state_view<Real>& s, const B& uxi, const B& uyi,
                                const B& qsi, const B& qci, int k, std::size_t i) {
@@ -53,16 +46,9 @@ struct failure_body {
     b.sn = two * (sig * gam);
     b.r0x = P::load(bs.r0x + off);
     b.r0y = P::load(bs.r0y + off);
-    B sx, sy;
-    if constexpr (Lat) {
-      sx = P::set1(nv.lattice_r0x[k]);
-      sy = P::set1(nv.lattice_r0y[k]);
-      b.inv_r0 = P::set1(nv.lattice_inv_r0[k]);
-    } else {
-      sx = P::load(bs.sepx + off);
-      sy = P::load(bs.sepy + off);
-      b.inv_r0 = P::load(bs.inv_r0 + off);
-    }
+    const B sx = P::load(bs.sepx + off);
+    const B sy = P::load(bs.sepy + off);
+    b.inv_r0 = P::load(bs.inv_r0 + off);
     b.w = P::load(bs.w + off);
     b.rx = sx + dux;
     b.ry = sy + duy;
@@ -72,17 +58,16 @@ struct failure_body {
     return b;
   }
 
-  template <bool Lat>
-  static void pressure_t(const neighbour_view<Real>& nv, const bond_state_view<Real>& bs,
-                         const material_view<Real>& mv, const state_view<Real>& s,
-                         const pair_coeffs<Real>& pc, Real* p, std::size_t begin, std::size_t end) {
+  static void pressure(const neighbour_view<Real>& nv, const bond_state_view<Real>& bs,
+                       const material_view<Real>& mv, const state_view<Real>& s,
+                       const pair_coeffs<Real>& pc, Real* p, std::size_t begin, std::size_t end) {
     const B kp = P::set1(pc.k_pressure);
     for (std::size_t i = begin; i < end; i += W) {
       const B uxi = P::load(s.ux + i), uyi = P::load(s.uy + i);
       const B qsi = P::load(s.qs + i), qci = P::load(s.qc + i);
       B acc = P::set1(Real(0));
       for (int k = 0; k < nv.slots; ++k) {
-        const kin b = kinematics<Lat>(nv, bs, s, uxi, uyi, qsi, qci, k, i);
+        const kin b = kinematics(nv, bs, s, uxi, uyi, qsi, qci, k, i);
         const B c = (b.ex * b.rx + b.ey * b.ry) / P::sqrt(b.rr);
         acc = acc + (b.w * c) * b.inv_r0;
       }
@@ -90,14 +75,7 @@ struct failure_body {
     }
   }
 
-  static void pressure(const neighbour_view<Real>& nv, const bond_state_view<Real>& bs,
-                       const material_view<Real>& mv, const state_view<Real>& s,
-                       const pair_coeffs<Real>& pc, Real* p, std::size_t begin, std::size_t end) {
-    nv.lattice_r0x ? pressure_t<true>(nv, bs, mv, s, pc, p, begin, end)
-                   : pressure_t<false>(nv, bs, mv, s, pc, p, begin, end);
-  }
-
-  template <bool Jump, bool Lat>
+  template <bool Jump>
   static void force(const neighbour_view<Real>& nv, const bond_state_view<Real>& bs,
                     const strength_view<Real>& st, const material_view<Real>& mv,
                     const state_view<Real>& s, const pair_coeffs<Real>& pc, const Real* p,
@@ -119,7 +97,7 @@ struct failure_body {
       B nslip = zero, nbrk = zero;
       for (int k = 0; k < nv.slots; ++k) {
         const std::size_t off = std::size_t(k) * nv.stride + i;
-        kin b = kinematics<Lat>(nv, bs, s, uxi, uyi, qsi, qci, k, i);
+        kin b = kinematics(nv, bs, s, uxi, uyi, qsi, qci, k, i);
         const B pj = P::gather(p, b.j);
         const B mub = (mui + P::gather(mv.mu, b.j)) * half;
         // stresses of the bond (Eqs. 32, 33)
@@ -142,13 +120,9 @@ struct failure_body {
         const B r0x = P::select(slip, b.r0x + kk * (cs * usx + b.sn * usy), b.r0x);
         const B r0y = P::select(slip, b.r0y + kk * (cs * usy - b.sn * usx), b.r0y);
         const B w = P::select(brk, zero, b.w);
-        // written only where a lane slipped or broke: the lines of quiet
-        // bonds stay clean (no write-back to memory); the values are the same
-        if (P::any(P::lor(slip, brk))) {
-          P::store(bs.r0x + off, r0x);
-          P::store(bs.r0y + off, r0y);
-          P::store(bs.w + off, w);
-        }
+        P::store(bs.r0x + off, r0x);
+        P::store(bs.r0y + off, r0y);
+        P::store(bs.w + off, w);
         nslip = nslip + P::select(slip, one, zero);
         nbrk = nbrk + P::select(brk, one, zero);
         // the force of the updated bond (operation order of force_pass)
@@ -204,13 +178,10 @@ struct failure_body {
                              const Real* p, const body_force_view<Real>& body,
                              const failure_counts<Real>& counts, const force_view<Real>& jump,
                              const force_view<Real>& out, std::size_t begin, std::size_t end) {
-    const bool lat = nv.lattice_r0x != nullptr;
     if (jump.fx)
-      lat ? force<true, true>(nv, bs, st, mv, s, pc, p, body, counts, jump, out, begin, end)
-          : force<true, false>(nv, bs, st, mv, s, pc, p, body, counts, jump, out, begin, end);
+      force<true>(nv, bs, st, mv, s, pc, p, body, counts, jump, out, begin, end);
     else
-      lat ? force<false, true>(nv, bs, st, mv, s, pc, p, body, counts, jump, out, begin, end)
-          : force<false, false>(nv, bs, st, mv, s, pc, p, body, counts, jump, out, begin, end);
+      force<false>(nv, bs, st, mv, s, pc, p, body, counts, jump, out, begin, end);
   }
 };
 

@@ -24,7 +24,6 @@ struct scalar_pack {
   static bool land(bool a, bool b) { return a && b; }
   static bool lor(bool a, bool b) { return a || b; }
   static bool lnot(bool a) { return !a; }
-  static bool any(bool a) { return a; }
 };
 
 template <class Real>

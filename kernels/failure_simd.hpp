@@ -35,7 +35,6 @@ struct simd_pack {
   static M land(const M& a, const M& b) { return a && b; }
   static M lor(const M& a, const M& b) { return a || b; }
   static M lnot(const M& a) { return !a; }
-  static bool any(const M& a) { return xsimd::any(a); }
 };
 
 }  // namespace mpsquake::detail

@@ -36,11 +36,8 @@ struct fixture {
       st.tanphi[i] = Real(std::tan(phi_deg * std::numbers::pi / 180));
     }
   }
-  // slot_tables false: the kernels read the reference separations from the
-  // bond state even when the neighbour table has the lattice layout
-  void run(isa k, bool with_jump = true, bool slot_tables = true) {
-    auto nv = m.neighbours();
-    if (!slot_tables) nv.lattice_r0x = nv.lattice_r0y = nv.lattice_inv_r0 = nullptr;
+  void run(isa k, bool with_jump = true) {
+    const auto nv = m.neighbours();
     const auto bv = bs.view();
     failure_pressure_pass<Real>(k, nv, bv, m.material_data(), m.state(), m.coeffs(), p.data(), 0,
                                 m.stride);
@@ -447,29 +444,4 @@ TEMPLATE_TEST_CASE("contacts: a broken bond becomes a contact when the particles
   f.m.set_displacement(1, -0.02, 0, 0);
   f.run(none);
   CHECK(f.fx[0] < 0);
-}
-
-TEMPLATE_TEST_CASE("failure kernels: the lattice layout's slot tables give the bits of the "
-                   "per-bond separations", "[failure][layout]", float, double) {
-  using Real = TestType;
-  for (isa k : available_isas()) {
-    INFO("isa " << isa_name(k));
-    fixture<Real> a(strained_body<Real>(7, 0.04)), b(strained_body<Real>(7, 0.04));
-    REQUIRE(a.m.neighbours().lattice_r0x != nullptr);
-    a.set_strength(2.0e6, 30);
-    b.set_strength(2.0e6, 30);
-    a.run(k, true, true);
-    b.run(k, true, false);
-    CHECK(a.count(a.slipped) > 20);
-    CHECK(a.count(a.broken) > 20);
-    CHECK(same_bits(a.p, b.p));
-    CHECK(same_bits(a.fx, b.fx));
-    CHECK(same_bits(a.fy, b.fy));
-    CHECK(same_bits(a.tq, b.tq));
-    CHECK(same_bits(a.bs.r0x, b.bs.r0x));
-    CHECK(same_bits(a.bs.w, b.bs.w));
-    CHECK(same_bits(a.slipped, b.slipped));
-    CHECK(same_bits(a.broken, b.broken));
-    CHECK(same_bits(a.jx, b.jx));
-  }
 }
