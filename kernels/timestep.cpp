@@ -132,6 +132,15 @@ dt_estimate estimate_stable_dt(const model<Real>& src, const dt_options& opt, ex
     double top = 0, top_prev = -1;
     int calm = 0;
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es;
+    // the eigenproblem of the Lanczos tridiagonal so far (alpha, beta); its size
+    auto tridiagonal = [&](int options) {
+      const int kk = int(alpha.size());
+      Eigen::VectorXd diag(kk), sub(std::max(kk - 1, 1));
+      for (int q = 0; q < kk; ++q) diag[q] = alpha[std::size_t(q)];
+      for (int q = 0; q + 1 < kk; ++q) sub[q] = beta[std::size_t(q)];
+      es.computeFromTridiagonal(diag, sub.head(std::max(kk - 1, 0)), options);
+      return kk;
+    };
     for (it = 0; it < max_it; ++it) {
       if (ritz) basis.insert(basis.end(), v.begin(), v.end());
       apply(v, w);
@@ -145,11 +154,7 @@ dt_estimate estimate_stable_dt(const model<Real>& src, const dt_options& opt, ex
       }
       b = std::sqrt(b);
       alpha.push_back(a);
-      const int kk = int(alpha.size());
-      Eigen::VectorXd diag(kk), sub(std::max(kk - 1, 1));
-      for (int q = 0; q < kk; ++q) diag[q] = alpha[std::size_t(q)];
-      for (int q = 0; q + 1 < kk; ++q) sub[q] = beta[std::size_t(q)];
-      es.computeFromTridiagonal(diag, sub.head(std::max(kk - 1, 0)), Eigen::EigenvaluesOnly);
+      tridiagonal(Eigen::EigenvaluesOnly);
       top = es.eigenvalues().maxCoeff();
       bool stop = false;
       if (top_prev > 0 && std::abs(top - top_prev) < opt.tolerance * top) {
@@ -167,11 +172,7 @@ dt_estimate estimate_stable_dt(const model<Real>& src, const dt_options& opt, ex
       for (std::size_t d = 0; d < N; ++d) v[d] = w[d] / b;
     }
     if (ritz) {
-      const int kk = int(alpha.size());
-      Eigen::VectorXd diag(kk), sub(std::max(kk - 1, 1));
-      for (int q = 0; q < kk; ++q) diag[q] = alpha[std::size_t(q)];
-      for (int q = 0; q + 1 < kk; ++q) sub[q] = beta[std::size_t(q)];
-      es.computeFromTridiagonal(diag, sub.head(std::max(kk - 1, 0)), Eigen::ComputeEigenvectors);
+      const int kk = tridiagonal(Eigen::ComputeEigenvectors);
       Eigen::Index top_i = 0;
       es.eigenvalues().maxCoeff(&top_i);
       ritz->assign(N, 0);
