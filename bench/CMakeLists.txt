@@ -40,3 +40,7 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dispersion/CMakeLists.txt)
   add_subdirectory(dispersion)
 endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/surface_wave/CMakeLists.txt)
+  add_subdirectory(surface_wave)
+endif()
