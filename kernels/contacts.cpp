@@ -77,7 +77,7 @@ contact_candidates build_contact_candidates(const neighbour_view<Real>& nv,
           if (ddx * ddx + ddy * ddy >= r2) continue;
           bool bonded = false;  // any bond slot, intact or broken
           for (int k = 0; k < nv.slots && !bonded; ++k)
-            bonded = std::size_t(nv.j[std::size_t(k) * nv.stride + i]) == j;
+            bonded = std::size_t(nv.j[nv.at(k, i)]) == j;
           if (bonded) continue;
           lists[i].push_back(std::int32_t(j));
           lists[j].push_back(std::int32_t(i));
@@ -167,7 +167,7 @@ void contact_pass(const contact_view<Real>& cv, const contact_candidates& cand,
     // 1. formation: broken (or never-bonded wall) slots, then the Verlet pairs
     if (g.open[i] > 0)
       for (int k = 0; k < nv.slots; ++k) {
-        const std::size_t off = std::size_t(k) * nv.stride + i;
+        const std::size_t off = nv.at(k, i);
         const std::size_t j = std::size_t(nv.j[off]);
         if (j != i && g.bond_w[off] == Real(0)) try_form(j);
       }

@@ -29,11 +29,11 @@ struct failure_body {
   //   u = (du + (sep - r0)) + (1 - cos) r0 + sin J^T r0
   // (for r0 = sep this is the elastic kernels' du + (1 - cos) r0 + sin J^T r0,
   // bitwise: sep - r0 = 0 and du + 0 = du).
+  // off: slot k of the batch at i, nv.at(k, i) (either layout of the view)
   static inline kin kinematics(const neighbour_view<Real>& nv, const bond_state_view<Real>& bs,
                                const state_view<Real>& s, const B& uxi, const B& uyi,
-                               const B& qsi, const B& qci, int k, std::size_t i) {
+                               const B& qsi, const B& qci, std::size_t off) {
     const B two = P::set1(Real(2));
-    const std::size_t off = std::size_t(k) * nv.stride + i;
     kin b;
     b.j = P::load_index(nv.j + off);
     const B dux = P::gather(s.ux, b.j) - uxi;
@@ -66,8 +66,9 @@ struct failure_body {
       const B uxi = P::load(s.ux + i), uyi = P::load(s.uy + i);
       const B qsi = P::load(s.qs + i), qci = P::load(s.qc + i);
       B acc = P::set1(Real(0));
+      const std::size_t base = nv.slot_base(i), step = nv.slot_step();
       for (int k = 0; k < nv.slots; ++k) {
-        const kin b = kinematics(nv, bs, s, uxi, uyi, qsi, qci, k, i);
+        const kin b = kinematics(nv, bs, s, uxi, uyi, qsi, qci, base + std::size_t(k) * step);
         const B c = (b.ex * b.rx + b.ey * b.ry) / P::sqrt(b.rr);
         acc = acc + (b.w * c) * b.inv_r0;
       }
@@ -95,9 +96,10 @@ struct failure_body {
       B fx = zero, fy = zero, tq = zero;
       B jx = zero, jy = zero, jt = zero;
       B nslip = zero, nbrk = zero;
+      const std::size_t base = nv.slot_base(i), step = nv.slot_step();
       for (int k = 0; k < nv.slots; ++k) {
-        const std::size_t off = std::size_t(k) * nv.stride + i;
-        kin b = kinematics(nv, bs, s, uxi, uyi, qsi, qci, k, i);
+        const std::size_t off = base + std::size_t(k) * step;
+        kin b = kinematics(nv, bs, s, uxi, uyi, qsi, qci, off);
         const B pj = P::gather(p, b.j);
         const B mub = (mui + P::gather(mv.mu, b.j)) * half;
         // stresses of the bond (Eqs. 32, 33)

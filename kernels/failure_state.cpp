@@ -2,26 +2,38 @@
 // with failure, made from a model (see mpsquake/failure.hpp).
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include "mpsquake/failure.hpp"
 
 namespace mpsquake {
 
 template <class Real>
-bond_state<Real> bond_state<Real>::from_model(const model<Real>& m) {
+bond_state<Real> bond_state<Real>::from_model(const model<Real>& m, std::size_t block) {
   const std::size_t S = m.stride, K = std::size_t(m.slots);
+  if (block != 0 && (block % max_lanes != 0 || S % block != 0))
+    throw std::invalid_argument("bond_state::from_model: block " + std::to_string(block) +
+                                ": expected 0 or a multiple of " + std::to_string(max_lanes) +
+                                " that divides the stride " + std::to_string(S));
   const neighbour_view<Real> nv = m.neighbours();
   bond_state b;
+  b.block = block;
+  neighbour_view<Real> to = nv;  // the layout written
+  to.block = block;
+  b.j.assign(K * S, index_t<Real>(0));
   for (avector<Real>* a : {&b.r0x, &b.r0y, &b.sepx, &b.sepy, &b.w, &b.inv_r0})
     a->assign(K * S, Real(0));
   const bool lat = nv.lattice_r0x != nullptr;
   for (std::size_t k = 0; k < K; ++k)
     for (std::size_t i = 0; i < S; ++i) {
-      const std::size_t off = k * S + i;
-      const Real rx = lat ? nv.lattice_r0x[k] : nv.r0x[off];
-      const Real ry = lat ? nv.lattice_r0y[k] : nv.r0y[off];
-      const Real inv = lat ? nv.lattice_inv_r0[k] : nv.inv_r0[off];
-      const std::size_t j = std::size_t(nv.j[off]);
+      const std::size_t from = k * S + i;  // the model's table: slot-major
+      const std::size_t off = to.at(int(k), i);
+      const Real rx = lat ? nv.lattice_r0x[k] : nv.r0x[from];
+      const Real ry = lat ? nv.lattice_r0y[k] : nv.r0y[from];
+      const Real inv = lat ? nv.lattice_inv_r0[k] : nv.inv_r0[from];
+      const std::size_t j = std::size_t(nv.j[from]);
+      b.j[off] = nv.j[from];
       // the weight exactly as the elastic kernels compute it (elastic_scalar.cpp)
       const Real w0 = Real(m.re) * inv - Real(1);
       Real w = w0 > Real(0) ? w0 : Real(0);
@@ -34,6 +46,17 @@ bond_state<Real> bond_state<Real>::from_model(const model<Real>& m) {
     }
   b.w_initial = b.w;
   return b;
+}
+
+template <class Real>
+neighbour_view<Real> bond_state<Real>::neighbours(const model<Real>& m) const {
+  neighbour_view<Real> nv = m.neighbours_general();
+  nv.j = j.data();
+  nv.block = block;
+  nv.r0x = nv.r0y = nv.inv_r0 = nullptr;  // the failure kernels read the bond state's
+  nv.runs = nullptr;                      // (the elastic kernels' contiguous-run table)
+  if (m.tiled) nv.present = m.present.data();
+  return nv;
 }
 
 template <class Real>

@@ -177,9 +177,9 @@ dt_estimate estimate_stable_dt(const model<Real>& src, const dt_options& opt, ex
       es.eigenvalues().maxCoeff(&top_i);
       ritz->assign(N, 0);
       for (int q = 0; q < kk; ++q) {
-        const double c = es.eigenvectors()(q, top_i);
+        const double cq = es.eigenvectors()(q, top_i);
         const float* bq = basis.data() + std::size_t(q) * N;
-        for (std::size_t d = 0; d < N; ++d) (*ritz)[d] += c * double(bq[d]);
+        for (std::size_t d = 0; d < N; ++d) (*ritz)[d] += cq * double(bq[d]);
       }
     }
     return top;

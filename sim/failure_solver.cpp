@@ -28,9 +28,9 @@ failure_solver<Real>::failure_solver(model<Real>& m, double dt, const dt_estimat
     throw std::invalid_argument("failure_solver_options.contact_capacity: expected >= 1");
   if (!(opt_.skin_over_D > 0))
     throw std::invalid_argument("failure_solver_options.skin_over_D: expected > 0");
-  const std::size_t S = m_.stride, K = std::size_t(m_.slots);
-  const neighbour_view<Real> nv = m_.neighbours();
-  bonds_ = mpsquake::bond_state<Real>::from_model(m_);
+  const std::size_t S = m_.stride;
+  bonds_ = mpsquake::bond_state<Real>::from_model(m_, opt_.bond_block);
+  const neighbour_view<Real> nv = bonds_.neighbours(m_);
   strength_arrays<Real> sa = strength_arrays<Real>::from_model(m_);
   coh_ = std::move(sa.coh);
   tanphi_ = std::move(sa.tanphi);
@@ -102,6 +102,7 @@ void failure_solver<Real>::virial_stress(double* sxx, double* syy, double* sxy) 
   const auto pc = m_.coeffs();
   const bond_state_view<Real> bs = bonds();
   const contact_view<Real> cv = contacts();
+  const neighbour_view<Real> nvb = bonds_.neighbours(m_);
   const auto s = m_.state();
   const std::size_t S = m_.stride;
   const double V = m_.D * m_.D;
@@ -132,10 +133,10 @@ void failure_solver<Real>::virial_stress(double* sxx, double* syy, double* sxy) 
       c3 += 0.5 * (b.rx * fy + b.ry * fx);
     };
     for (int k = 0; k < m_.slots; ++k) {  // intact bonds (slips are in r0)
-      const std::size_t o = std::size_t(k) * S + i;
+      const std::size_t o = nvb.at(k, i);
       const double w = double(bs.w[o]);
       if (!(w > 0)) continue;
-      const std::size_t j = std::size_t(m_.nbr[o]);
+      const std::size_t j = std::size_t(nvb.j[o]);
       const pk b = kin(i, j, double(bs.sepx[o]), double(bs.sepy[o]), double(bs.r0x[o]),
                        double(bs.r0y[o]));
       const double mub = 0.5 * (double(m_.mu[i]) + double(m_.mu[j]));
@@ -182,11 +183,11 @@ strength_view<Real> failure_solver<Real>::strength() const {
 
 template <class Real>
 void failure_solver<Real>::unbond(const std::function<bool(std::int32_t, std::int32_t)>& unbonded) {
-  const std::size_t S = m_.stride;
+  const neighbour_view<Real> nvb = bonds_.neighbours(m_);
   for (int k = 0; k < m_.slots; ++k)
     for (std::size_t i = 0; i < m_.n; ++i) {
-      const std::size_t off = std::size_t(k) * S + i;
-      const std::size_t j = std::size_t(m_.nbr[off]);
+      const std::size_t off = nvb.at(k, i);
+      const std::size_t j = std::size_t(nvb.j[off]);
       if (!real_[i] || j == i || j >= m_.n || !real_[j] || bonds_.w[off] == Real(0)) continue;
       if (unbonded(m_.id[i], m_.id[j])) {
         bonds_.w[off] = bonds_.w_initial[off] = Real(0);
@@ -299,7 +300,7 @@ void failure_solver<Real>::rebuild_candidates_if_needed() {
   g.y0 = m_.y0.data();
   g.real = real_.data();
   g.fixed = fixed_.data();
-  cand_ = build_contact_candidates<Real>(m_.neighbours(), g, sv, n,
+  cand_ = build_contact_candidates<Real>(bonds_.neighbours(m_), g, sv, n,
                                          opt_.contact_distance_over_D * m_.D + skin);
   cand_.start.resize(m_.stride + 1, cand_.start.back());
   // wall candidates: movable particles within D/2 + skin of a wall
@@ -334,13 +335,22 @@ void permute_slots(V& a, std::span<const std::int32_t> perm, std::size_t n, std:
     for (std::size_t i = 0; i < n; ++i) b[k * stride + i] = a[k * stride + std::size_t(perm[i])];
   a.swap(b);
 }
+// the bond tables, in the layout of nv (slot k of particle i at nv.at(k, i))
+template <class V, class Real>
+void permute_bond_slots(V& a, std::span<const std::int32_t> perm, std::size_t n,
+                        const neighbour_view<Real>& nv) {
+  V b = a;
+  for (int k = 0; k < nv.slots; ++k)
+    for (std::size_t i = 0; i < n; ++i) b[nv.at(k, i)] = a[nv.at(k, std::size_t(perm[i]))];
+  a.swap(b);
+}
 }  // namespace
 
 // Morton order of the current cells (cell size D, over the current bounding
 // box); ties by the old index, so the order is a function of the state alone.
 template <class Real>
 void failure_solver<Real>::resort() {
-  const std::size_t n = m_.n, S = m_.stride, K = std::size_t(m_.slots);
+  const std::size_t n = m_.n, S = m_.stride;
   const auto sv = m_.state();
   double xmin = std::numeric_limits<double>::infinity(), ymin = xmin;
   for (std::size_t i = 0; i < n; ++i) {
@@ -367,9 +377,12 @@ void failure_solver<Real>::resort() {
   for (std::size_t k = 0; k < n; ++k) inv[std::size_t(perm[k])] = std::int32_t(k);
   m_.reorder(perm);
   // the solver's per-slot and per-particle arrays
+  const neighbour_view<Real> nvb = bonds_.neighbours(m_);
   for (auto* a : {&bonds_.r0x, &bonds_.r0y, &bonds_.sepx, &bonds_.sepy, &bonds_.w, &bonds_.inv_r0,
                   &bonds_.w_initial})
-    permute_slots(*a, perm, n, S, K);
+    permute_bond_slots(*a, perm, n, nvb);
+  permute_bond_slots(bonds_.j, perm, n, nvb);
+  for (auto& j : bonds_.j) j = index_t<Real>(inv[std::size_t(j)]);
   for (auto* a : {&coh_, &tanphi_, &mass_, &slipped_, &broken_}) permute_rows(*a, perm, n);
   for (auto* a : {&real_, &fixed_, &open_, &ccount_}) permute_rows(*a, perm, n);
   for (std::size_t q = 0; q < 4; ++q) {
@@ -447,7 +460,7 @@ struct failure_solver<Real>::step_views {
 
 template <class Real>
 typename failure_solver<Real>::step_views failure_solver<Real>::views_now() {
-  return {m_.neighbours(), m_.material_data(), m_.state(), m_.coeffs(), bonds(), strength(),
+  return {bonds_.neighbours(m_), m_.material_data(), m_.state(), m_.coeffs(), bonds(), strength(),
           m_.forces()};
 }
 
@@ -711,10 +724,11 @@ double failure_solver<Real>::relax(double alpha, double min_time, double max_tim
 template <class Real>
 std::vector<std::pair<std::int32_t, std::int32_t>> failure_solver<Real>::broken_pairs() const {
   std::vector<std::pair<std::int32_t, std::int32_t>> out;
+  const neighbour_view<Real> nvb = bonds_.neighbours(m_);
   for (int k = 0; k < m_.slots; ++k)
     for (std::size_t i = 0; i < m_.n; ++i) {
-      const std::size_t off = std::size_t(k) * m_.stride + i;
-      const std::size_t j = std::size_t(m_.nbr[off]);
+      const std::size_t off = nvb.at(k, i);
+      const std::size_t j = std::size_t(nvb.j[off]);
       if (j > i && j < m_.n && bonds_.w_initial[off] > Real(0) && bonds_.w[off] == Real(0))
         out.emplace_back(std::int32_t(i), std::int32_t(j));
     }

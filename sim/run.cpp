@@ -210,7 +210,7 @@ run_result run_typed(const scene& sc, const run_options& opt) {
       f_syy.push_back(syy[i]);
       f_sxy.push_back(sxy[i]);
     }
-    snapshot_fields f{f_ux, f_uy, f_vx, f_vy, f_th, f_p, f_sxx, f_syy, f_sxy};
+    snapshot_fields f{f_ux, f_uy, f_vx, f_vy, f_th, f_p, f_sxx, f_syy, f_sxy, {}, false};
     out->add_snapshot(t, f);
   };
 

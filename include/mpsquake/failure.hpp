@@ -1,7 +1,9 @@
 // mpsquake/failure.hpp: the failure kernels (method spec "Failure", Eqs. 31-37).
 //
-// A scene with failure keeps, per neighbour slot (the slot-major full list of
-// the model: slot k of particle i at k * stride + i), the bond's state:
+// A scene with failure keeps, per neighbour slot of the model's full list
+// (slot k of particle i at nv.at(k, i): slot-major like the model's own
+// table, or blocked, as the failure solver keeps it; see bond_state), the
+// bond's state:
 //   sep  = X_j - X_i        the reference separation (fixed);
 //   r0   = the bond's rest vector, in the frame of the particles' rotation
 //          offsets: u_ij = r_ij - R(theta_ij) r0_ij with theta_ij the mean
@@ -44,7 +46,8 @@
 namespace mpsquake {
 
 /// Per-slot bond state of a scene with failure (see above). All arrays have
-/// slots * stride entries, slot-major.
+/// slots * stride entries, slot k of particle i at nv.at(k, i) of the
+/// neighbour view the kernels are given with it (slot-major, or blocked).
 template <class Real>
 struct bond_state_view {
   Real* r0x = nullptr;  ///< rest vector (changed by a slip)
@@ -59,13 +62,24 @@ struct bond_state_view {
 /// table (either layout): r0 = sep = the reference vector, w the weight
 /// exactly as the elastic kernels compute it; `w_initial` keeps the weights
 /// at the start (a broken bond: w_initial > 0, w = 0).
+///
+/// `block` chooses where slot k of particle i is stored (neighbour_view::
+/// block): 0 slot-major, as the model's own table, or blocks of `block`
+/// particles (a multiple of max_lanes). `j` holds the model's neighbour
+/// indices in the same layout, and neighbours(m) gives the view to run the
+/// failure kernels with: the model's view with j and block replaced, its
+/// per-slot reference arrays (r0x, r0y, inv_r0, slot-major) cleared, since
+/// the failure kernels take the geometry from this state.
 template <class Real>
 struct bond_state {
+  std::size_t block = 0;
+  avector<index_t<Real>> j;
   avector<Real> r0x, r0y, sepx, sepy, w, inv_r0, w_initial;
-  static bond_state from_model(const model<Real>& m);
+  static bond_state from_model(const model<Real>& m, std::size_t block = 0);
   bond_state_view<Real> view() {
     return {r0x.data(), r0y.data(), sepx.data(), sepy.data(), w.data(), inv_r0.data()};
   }
+  neighbour_view<Real> neighbours(const model<Real>& m) const;
 };
 
 /// Per-particle strength arrays of a model's materials (cohesion, tan(phi)).

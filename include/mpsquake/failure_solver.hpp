@@ -66,6 +66,12 @@ struct failure_solver_options {
   /// their order, so the sums are the same bits.
   double resort_over_D = 4.0;
   double max_speed = 0;                 ///< m/s; 0: 100 x the largest Vp
+  /// Layout of the solver's bond tables (bond_state, neighbour_view::block):
+  /// blocks of this many particles with their slots together (a multiple of
+  /// max_lanes), or 0 for the model's slot-major layout. Invisible in the
+  /// results (the same sums in the same order); the blocked layout streams
+  /// one run per array instead of one per slot.
+  std::size_t bond_block = max_lanes;
 };
 
 /// Totals over the whole body (each bond / contact counted once).
@@ -208,7 +214,7 @@ class failure_solver {
   failure_stats stats_;
   failure_timings timings_;
   double max_speed_ = 0;
-  // bond state (slot-major)
+  // bond state and neighbour indices, in blocks of opt_.bond_block particles
   mpsquake::bond_state<Real> bonds_;
   // per particle
   avector<Real> coh_, tanphi_, mass_, slipped_, broken_;

@@ -54,6 +54,23 @@ struct neighbour_view {
   /// neighbours j0, j0+1, ... in slot k (then loaded contiguously instead of
   /// gathered), else -1. Never set for a slot pointing at its own group.
   const std::int32_t* runs = nullptr;
+  /// Where slot k of particle i lives. 0 (the default, and what the elastic
+  /// kernels require): slot-major, k * stride + i. Otherwise blocked
+  /// (array of structures of arrays, read by the failure kernels): blocks of
+  /// `block` consecutive particles (a multiple of every batch width, e.g.
+  /// max_lanes), each holding its slots one after the other,
+  ///   (i / block) * block * slots + k * block + i % block,
+  /// so that a batch streams one contiguous run per array instead of one
+  /// per slot. j (and every per-slot array read with this view) follows it.
+  std::size_t block = 0;
+  /// First entry of particle i (slot 0); slot k is at slot_base(i) + k * slot_step().
+  std::size_t slot_base(std::size_t i) const noexcept {
+    return block ? (i / block) * (block * std::size_t(slots)) + i % block : i;
+  }
+  std::size_t slot_step() const noexcept { return block ? block : stride; }
+  std::size_t at(int k, std::size_t i) const noexcept {
+    return slot_base(i) + std::size_t(k) * slot_step();
+  }
 };
 
 /// Per-particle constants derived from its material.

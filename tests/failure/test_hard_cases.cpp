@@ -261,18 +261,20 @@ TEST_CASE("re-sorting the particles into Morton order changes no bit of the resu
   CHECK(differ == 0);
 }
 
-TEST_CASE("the failure step is bitwise the same for 1, 2 and 4 threads and the serial executor",
+TEST_CASE("the failure step is bitwise the same for 1, 2 and 4 threads and the serial executor, "
+          "and for the slot-major and blocked bond tables",
           "[determinism]") {
   // a weak block falling onto a frictional plane and breaking: bonds break
   // and slip, contacts form, the plane wall acts, the particles are re-sorted
   const lattice_spec s = soil_block(12, 6, 2e3, 25);
-  auto run = [&](executor& ex, std::vector<double>& out) {
+  auto run = [&](executor& ex, std::vector<double>& out, std::size_t block = max_lanes) {
     model<double> m = build_lattice<double>(s);
     for (std::size_t i = 0; i < m.n; ++i) m.vy[i] = -8 + 0.5 * std::sin(double(i));
     const dt_estimate lim = estimate_stable_dt(m);
     failure_solver_options o;
     o.grain = 64;  // several blocks per thread
     o.resort_over_D = 1.0;
+    o.bond_block = block;
     failure_solver<double> sol(m, 0.5 * lim.dt_limit, lim, ex, o);
     sol.set_gravity(0, -9.81);
     sol.add_wall(0, -1, 0, 1, 25);
@@ -305,6 +307,15 @@ TEST_CASE("the failure step is bitwise the same for 1, 2 and 4 threads and the s
     std::vector<double> got;
     run(ex, got);
     INFO(t << " threads");
+    REQUIRE(got.size() == ref.size());
+    CHECK(std::memcmp(got.data(), ref.data(), got.size() * sizeof(double)) == 0);
+  }
+  // the bond tables slot-major (the model's layout) and in blocks of 32
+  for (std::size_t block : {std::size_t(0), 2 * max_lanes}) {
+    tbb_executor ex(2);
+    std::vector<double> got;
+    run(ex, got, block);
+    INFO("bond_block " << block);
     REQUIRE(got.size() == ref.size());
     CHECK(std::memcmp(got.data(), ref.data(), got.size() * sizeof(double)) == 0);
   }
