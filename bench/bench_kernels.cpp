@@ -124,15 +124,20 @@ const model<Real>& scene_model() {
 // The same scene in the library's other storage options (BM_ElasticStepLayout):
 // general layout (per-slot r0 arrays), lattice layout (the default of
 // wave_slope_spec), tiled storage with holes (tile_w x tile_h sites).
+// Each in the blocked neighbour table (the default, lattice_spec::block =
+// max_lanes) and, with the suffix _slotmajor, slot-major (block = 0).
 struct storage_variant {
   const char* name;
   bool lattice;
   int tile_w, tile_h;
+  std::size_t block = max_lanes;
 };
 const storage_variant storage_variants[] = {
     {"general", false, 0, 0},     {"lattice", true, 0, 0},       {"tiled16x8", true, 16, 8},
     {"tiled16x16", true, 16, 16}, {"tiled32x16", true, 32, 16}, {"tiled64x16", true, 64, 16},
     {"tiled64x4", true, 64, 4},   {"tiled128x8", true, 128, 8},
+    {"general_slotmajor", false, 0, 0, 0}, {"lattice_slotmajor", true, 0, 0, 0},
+    {"tiled64x16_slotmajor", true, 64, 16, 0},
 };
 template <class Real>
 model<Real> storage_model(const storage_variant& v) {
@@ -140,6 +145,7 @@ model<Real> storage_model(const storage_variant& v) {
   s.lattice_layout = v.lattice;
   s.tile_w = v.tile_w;
   s.tile_h = v.tile_h;
+  s.block = v.block;
   model<Real> m = build_lattice<Real>(s);
   perturb(m);
   return m;
@@ -500,6 +506,7 @@ void BM_ElasticStepLayout(benchmark::State& st, storage_variant v, unsigned thre
 
 void BM_AltStep(benchmark::State& st, mpsbench::alt_kind kind, unsigned threads) {
   model<double> m = base_model<double>();
+  m.set_block(0);  // the prototypes read the slot-major table (k * stride + i)
   mpsbench::alt_solver sol(m, step_dt(), kind, threads, exec(threads), best_isa());
   sol.step();
   sol.step();
@@ -538,6 +545,7 @@ const fused_variant fused_variants[] = {
 
 void BM_FusedStep(benchmark::State& st, fused_variant fv, unsigned threads) {
   model<double> m = base_model<double>();
+  m.set_block(0);  // the prototypes read the slot-major table (k * stride + i)
   mpsbench::fused_solver sol(m, step_dt(), exec(threads), best_isa(), fv.opt);
   sol.step();
   sol.step();
@@ -576,6 +584,7 @@ const layout_variant layout_variants[] = {
 
 void BM_LayoutStep(benchmark::State& st, layout_variant lv, unsigned threads) {
   model<double> m = base_model<double>();
+  m.set_block(0);  // the prototypes read the slot-major table (k * stride + i)
   mpsbench::layout_solver sol(m, step_dt(), exec(threads), best_isa(), lv.opt);
   sol.step();
   sol.step();

@@ -14,7 +14,7 @@ struct bond_d {
 template <class Real>
 bond_d bond_at(const model<Real>& m, std::size_t i, int k) {
   const auto s = m.state();
-  const std::size_t off = std::size_t(k) * m.stride + i;
+  const std::size_t off = m.slot(k, i);
   const std::size_t j = std::size_t(m.nbr[off]);
   const double dux = double(s.ux[j]) - double(s.ux[i]);
   const double duy = double(s.uy[j]) - double(s.uy[i]);
@@ -63,7 +63,7 @@ energy total_energy(const model<Real>& m, const Real* vx, const Real* vy, const 
     double acc = 0;
     for (int k = 0; k < m.slots; ++k) {
       const bond_d b = bond_at(m, i, k);
-      const std::size_t j = std::size_t(m.nbr[std::size_t(k) * m.stride + i]);
+      const std::size_t j = std::size_t(m.nbr[m.slot(k, i)]);
       const double mub = 0.5 * (double(m.mu[i]) + double(m.mu[j]));
       const double K = double(pc.k_normal) * mub * b.w * b.inv_r0 * b.inv_r0;
       e.bond += 0.25 * K * (b.ex * b.ex + b.ey * b.ey);  // each bond is seen twice
@@ -86,7 +86,7 @@ void virial_stress(const model<Real>& m, double* sxx, double* syy, double* sxy) 
     double a = 0, b2 = 0, c = 0;
     for (int k = 0; k < m.slots; ++k) {
       const bond_d b = bond_at(m, i, k);
-      const std::size_t j = std::size_t(m.nbr[std::size_t(k) * m.stride + i]);
+      const std::size_t j = std::size_t(m.nbr[m.slot(k, i)]);
       const double mub = 0.5 * (double(m.mu[i]) + double(m.mu[j]));
       const double K = double(pc.k_normal) * mub * b.w * b.inv_r0 * b.inv_r0;
       const double kp = double(pc.k_pressure_force) * b.w * (double(m.p[i]) + double(m.p[j])) /

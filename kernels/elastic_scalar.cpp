@@ -44,7 +44,7 @@ template <class Real>
 inline bond_kin<Real> kinematics(const neighbour_view<Real>& nv, const state_view<Real>& s,
                                  const pair_coeffs<Real>& pc, std::size_t i, int k,
                                  std::size_t j) {
-  const std::size_t off = std::size_t(k) * nv.stride + i;
+  const std::size_t off = nv.at(k, i);
   const bool lattice = nv.lattice_r0x != nullptr;
   bond_kin<Real> b;
   const Real dux = s.ux[j] - s.ux[i];
@@ -73,7 +73,7 @@ void pressure(const neighbour_view<Real>& nv, const material_view<Real>& mv,
   for (std::size_t i = begin; i < end; ++i) {
     Real acc = 0;
     for (int k = 0; k < nv.slots; ++k) {
-      const std::size_t j = std::size_t(nv.j[std::size_t(k) * nv.stride + i]);
+      const std::size_t j = std::size_t(nv.j[nv.at(k, i)]);
       const bond_kin<Real> b = kinematics(nv, s, pc, i, k, j);
       const Real c = (b.ex * b.rx + b.ey * b.ry) / std::sqrt(b.rr);  // c_ij (Eq. 5)
       acc = acc + (b.w * c) * b.inv_r0;
@@ -93,7 +93,7 @@ inline void pair_sum(const neighbour_view<Real>& nv, const material_view<Real>& 
   fy = 0;
   tq = 0;
   for (int k = 0; k < nv.slots; ++k) {
-    const std::size_t j = std::size_t(nv.j[std::size_t(k) * nv.stride + i]);
+    const std::size_t j = std::size_t(nv.j[nv.at(k, i)]);
     const bond_kin<Real> b = kinematics(nv, s, pc, i, k, j);
     const Real kn = ((kh * (mv.mu[i] + mv.mu[j])) * b.w) * (b.inv_r0 * b.inv_r0);
     const Real kp = ((pc.k_pressure_force * b.w) * (p[i] + p[j])) / b.rr;
@@ -207,7 +207,7 @@ void bond(const neighbour_view<Real>& nv, const material_view<Real>& mv, const s
   for (std::size_t i = begin; i < end; ++i) {
     Real acc = 0, fx = 0, fy = 0, tq = 0;
     for (int k = 0; k < nv.slots; ++k) {
-      const std::size_t j = std::size_t(nv.j[std::size_t(k) * nv.stride + i]);
+      const std::size_t j = std::size_t(nv.j[nv.at(k, i)]);
       const bond_kin<Real> b = kinematics(nv, s, pc, i, k, j);
       const Real c = (b.ex * b.rx + b.ey * b.ry) / std::sqrt(b.rr);
       acc = acc + (b.w * c) * b.inv_r0;
@@ -236,7 +236,7 @@ void pressure_integrate_t(const neighbour_view<Real>& nv, const material_view<Re
     Real fx = f.fx[i], fy = f.fy[i];
     const Real tq = f.tq[i];
     for (int k = 0; k < nv.slots; ++k) {
-      const std::size_t off = std::size_t(k) * nv.stride + i;
+      const std::size_t off = nv.at(k, i);
       const std::size_t j = std::size_t(nv.j[off]);
       const Real r0x = lattice ? nv.lattice_r0x[k] : nv.r0x[off];
       const Real r0y = lattice ? nv.lattice_r0y[k] : nv.r0y[off];

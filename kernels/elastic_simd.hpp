@@ -2,7 +2,7 @@
 //
 // Layout and lanes: lane l of a batch is particle i0 + l of the Morton order;
 // per-particle data and the slot-major neighbour tables (slot k of particle i
-// at k * stride + i) are loaded aligned, the neighbour's data is gathered by
+// at nv.at(k, i): k * stride + i, or blocked) are loaded aligned, the neighbour's data is gathered by
 // index. The tables are full lists, so a batch writes only its own particles:
 // no scatter, no colouring, no atomics, and any partition of the particle
 // range gives bitwise the same result.
@@ -102,7 +102,7 @@ struct elastic_simd {
       const std::int32_t r = nv.runs[(i / max_lanes) * std::size_t(nv.slots) + std::size_t(k)];
       if (r >= 0) b.j0 = std::ptrdiff_t(r) + std::ptrdiff_t(i % max_lanes);
     }
-    b.jp = nv.j + std::size_t(k) * nv.stride + i;
+    b.jp = nv.j + nv.at(k, i);
   }
 
   // Reference vector and 1/|r0| of slot k: per-slot constants (lattice
@@ -115,7 +115,7 @@ struct elastic_simd {
       r0y = B(nv.lattice_r0y[k]);
       inv_r0 = B(nv.lattice_inv_r0[k]);
     } else {
-      const std::size_t off = std::size_t(k) * nv.stride + i;
+      const std::size_t off = nv.at(k, i);
       r0x = B::load_aligned(nv.r0x + off);
       r0y = B::load_aligned(nv.r0y + off);
       inv_r0 = B::load_aligned(nv.inv_r0 + off);

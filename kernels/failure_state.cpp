@@ -12,10 +12,9 @@ namespace mpsquake {
 template <class Real>
 bond_state<Real> bond_state<Real>::from_model(const model<Real>& m, std::size_t block) {
   const std::size_t S = m.stride, K = std::size_t(m.slots);
-  if (block != 0 && (block % max_lanes != 0 || S % block != 0))
+  if (block != 0 && block != max_lanes)
     throw std::invalid_argument("bond_state::from_model: block " + std::to_string(block) +
-                                ": expected 0 or a multiple of " + std::to_string(max_lanes) +
-                                " that divides the stride " + std::to_string(S));
+                                ": expected 0 (slot-major) or " + std::to_string(max_lanes));
   const neighbour_view<Real> nv = m.neighbours();
   bond_state b;
   b.block = block;
@@ -27,7 +26,7 @@ bond_state<Real> bond_state<Real>::from_model(const model<Real>& m, std::size_t 
   const bool lat = nv.lattice_r0x != nullptr;
   for (std::size_t k = 0; k < K; ++k)
     for (std::size_t i = 0; i < S; ++i) {
-      const std::size_t from = k * S + i;  // the model's table: slot-major
+      const std::size_t from = nv.at(int(k), i);  // the model's table, its own layout
       const std::size_t off = to.at(int(k), i);
       const Real rx = lat ? nv.lattice_r0x[k] : nv.r0x[from];
       const Real ry = lat ? nv.lattice_r0y[k] : nv.r0y[from];

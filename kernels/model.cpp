@@ -102,7 +102,36 @@ pair_coeffs<Real> model<Real>::coeffs() const {
 }
 template <class Real>
 neighbour_view<Real> model<Real>::neighbours_general() const {
-  return {stride, slots, nbr.data(), r0x.data(), r0y.data(), inv_r0.data()};
+  neighbour_view<Real> v{stride, slots, nbr.data(), r0x.data(), r0y.data(), inv_r0.data()};
+  v.block = block;
+  return v;
+}
+template <class Real>
+void model<Real>::set_block(std::size_t b) {
+  if (b != 0 && b != max_lanes)
+    throw std::invalid_argument("model::set_block: " + std::to_string(b) + ": expected 0 (slot-major) or " +
+                                std::to_string(max_lanes) + " (blocked)");
+  if (b == block) return;
+  model<Real> to;  // only for its slot() in the new layout
+  to.stride = stride;
+  to.slots = slots;
+  to.block = b;
+  auto nbr2 = nbr;
+  auto r0x2 = r0x, r0y2 = r0y, ir2 = inv_r0;
+  for (int k = 0; k < slots; ++k)
+    for (std::size_t i = 0; i < stride; ++i) {
+      const std::size_t src = slot(k, i), dst = to.slot(k, i);
+      nbr2[dst] = nbr[src];
+      r0x2[dst] = r0x[src];
+      r0y2[dst] = r0y[src];
+      ir2[dst] = inv_r0[src];
+    }
+  nbr.swap(nbr2);
+  r0x.swap(r0x2);
+  r0y.swap(r0y2);
+  inv_r0.swap(ir2);
+  block = b;
+  if (tiled) compute_runs();
 }
 template <class Real>
 neighbour_view<Real> model<Real>::neighbours() const {
@@ -125,7 +154,7 @@ void model<Real>::compute_runs() {
   runs.assign(groups * std::size_t(slots), -1);
   for (std::size_t g = 0; g < groups; ++g)
     for (int k = 0; k < slots; ++k) {
-      const std::size_t off = std::size_t(k) * stride + g * max_lanes;
+      const std::size_t off = slot(int(k), g * max_lanes);  // the group's lanes follow it in either layout
       const auto j0 = std::int64_t(nbr[off]);
       bool run = j0 != std::int64_t(g * max_lanes) && j0 >= 0 &&
                  std::size_t(j0) + max_lanes <= stride;
@@ -248,8 +277,8 @@ void model<Real>::reorder(std::span<const std::int32_t> perm) {
   auto r0x2 = r0x, r0y2 = r0y, ir2 = inv_r0;
   for (int k = 0; k < slots; ++k)
     for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t dst = std::size_t(k) * stride + i;
-      const std::size_t src = std::size_t(k) * stride + std::size_t(perm[i]);
+      const std::size_t dst = slot(k, i);
+      const std::size_t src = slot(k, std::size_t(perm[i]));
       nbr2[dst] = index_t<Real>(inv[std::size_t(nbr[src])]);
       r0x2[dst] = r0x[src];
       r0y2[dst] = r0y[src];
@@ -515,7 +544,7 @@ model<Real> build_impl(std::span<const point2> pts, std::span<const int> mi,
       m.index_of_id[std::size_t(m.id[i])] = std::int32_t(i);
       int real = 0;
       for (int k = 0; k < m.slots; ++k) {
-        const auto j = std::size_t(m.nbr[std::size_t(k) * S + i]);
+        const auto j = std::size_t(m.nbr[m.slot(k, i)]);
         if (j != i && !hole[j]) ++real;
       }
       m.nbonds[i] = real;
@@ -619,10 +648,13 @@ model<Real> build_lattice(const lattice_spec& s) {
     m.index_of_id.assign(pts.size(), -1);
     for (std::size_t q = 0; q < m.n; ++q)
       if (m.id[q] >= 0) m.index_of_id[std::size_t(m.id[q])] = std::int32_t(q);
+    m.set_block(s.block);
     return m;
   }
-  return build_from_points<Real>(pts, mi, s.materials, s.D, s.re_over_D, s.period_x, s.period_y,
-                                 s.cell_over_D, s.lattice_layout);
+  model<Real> m = build_from_points<Real>(pts, mi, s.materials, s.D, s.re_over_D, s.period_x,
+                                          s.period_y, s.cell_over_D, s.lattice_layout);
+  m.set_block(s.block);
+  return m;
 }
 
 template <class To, class From>
@@ -666,6 +698,7 @@ model<To> convert(const model<From>& a) {
   cv(a.r0x, b.r0x);
   cv(a.r0y, b.r0y);
   cv(a.inv_r0, b.inv_r0);
+  b.block = a.block;
   b.lattice_layout = a.lattice_layout;
   b.tiled = a.tiled;
   b.holes = a.holes;

@@ -64,8 +64,8 @@ struct bond_state_view {
 /// at the start (a broken bond: w_initial > 0, w = 0).
 ///
 /// `block` chooses where slot k of particle i is stored (neighbour_view::
-/// block): 0 slot-major, as the model's own table, or blocks of `block`
-/// particles (a multiple of max_lanes). `j` holds the model's neighbour
+/// block): 0 slot-major or max_lanes blocked; by default the model's own
+/// layout. `j` holds the model's neighbour
 /// indices in the same layout, and neighbours(m) gives the view to run the
 /// failure kernels with: the model's view with j and block replaced, its
 /// per-slot reference arrays (r0x, r0y, inv_r0, slot-major) cleared, since
@@ -75,7 +75,9 @@ struct bond_state {
   std::size_t block = 0;
   avector<index_t<Real>> j;
   avector<Real> r0x, r0y, sepx, sepy, w, inv_r0, w_initial;
-  static bond_state from_model(const model<Real>& m, std::size_t block = 0);
+  /// In the model's own layout (m.block): m.neighbours() then indexes it too.
+  static bond_state from_model(const model<Real>& m) { return from_model(m, m.block); }
+  static bond_state from_model(const model<Real>& m, std::size_t block);
   bond_state_view<Real> view() {
     return {r0x.data(), r0y.data(), sepx.data(), sepy.data(), w.data(), inv_r0.data()};
   }

@@ -67,8 +67,8 @@ struct failure_solver_options {
   double resort_over_D = 4.0;
   double max_speed = 0;                 ///< m/s; 0: 100 x the largest Vp
   /// Layout of the solver's bond tables (bond_state, neighbour_view::block):
-  /// blocks of this many particles with their slots together (a multiple of
-  /// max_lanes), or 0 for the model's slot-major layout. Invisible in the
+  /// max_lanes (blocks of max_lanes particles with their slots together)
+  /// or 0 (slot-major). Invisible in the
   /// results (the same sums in the same order); the blocked layout streams
   /// one run per array instead of one per slot.
   std::size_t bond_block = max_lanes;
@@ -173,6 +173,9 @@ class failure_solver {
   void virial_stress(double* sxx, double* syy, double* sxy);
 
   bond_state_view<Real> bonds();
+  /// The neighbour view the bond state is laid out in (slot k of particle i
+  /// at bond_neighbours().at(k, i); see failure_solver_options::bond_block).
+  neighbour_view<Real> bond_neighbours() const { return bonds_.neighbours(m_); }
   contact_view<Real> contacts();
   strength_view<Real> strength() const;
 
@@ -214,7 +217,7 @@ class failure_solver {
   failure_stats stats_;
   failure_timings timings_;
   double max_speed_ = 0;
-  // bond state and neighbour indices, in blocks of opt_.bond_block particles
+  // bond state and neighbour indices, in the layout of opt_.bond_block
   mpsquake::bond_state<Real> bonds_;
   // per particle
   avector<Real> coh_, tanphi_, mass_, slipped_, broken_;

@@ -85,6 +85,10 @@ struct lattice_spec {
   /// Use the lattice layout of the neighbour table when every bond is a
   /// lattice vector (see neighbour_view): a quarter of the bytes per slot.
   bool lattice_layout = true;
+  /// Layout of the neighbour table (model::block): max_lanes (the default)
+  /// stores the slots of each block of max_lanes particles together, so a
+  /// batch streams one run per array instead of one per slot; 0 slot-major.
+  std::size_t block = max_lanes;
   /// Tiled storage (0: off): the lattice is cut into tiles of tile_w x
   /// tile_h sites, tiles kept where they hold a particle and stored in the
   /// Morton order of the tiles, sites row-major inside a tile, empty sites
@@ -148,12 +152,24 @@ class model {
   void set_rayleigh(double f1_hz, double f2_hz);
   damping_view<Real> damping();
 
-  // --- neighbour table, slot-major: entry (k, i) at k * stride + i. The
+  // --- neighbour table: entry (k, i) at slot(k, i) (slot-major, or blocked). The
   // per-slot arrays are always filled (general layout); with lattice_layout
   // slot k is lattice direction k for every particle and the kernels read
   // its reference vector from lat_r0x[k], ... instead.
   avector<index_t<Real>> nbr;
   avector<Real> r0x, r0y, inv_r0;
+  /// Where entry (k, i) of nbr, r0x, r0y, inv_r0 lives (neighbour_view::block):
+  /// 0 slot-major, max_lanes blocked. slot(k, i) gives the index.
+  std::size_t block = 0;
+  std::size_t slot(int k, std::size_t i) const noexcept {
+    return block ? (i / max_lanes) * (max_lanes * std::size_t(slots)) + std::size_t(k) * max_lanes +
+                       i % max_lanes
+                 : std::size_t(k) * stride + i;
+  }
+  /// Re-lays the neighbour table in the layout `b` (0 or max_lanes; throws
+  /// std::invalid_argument otherwise). The kernels give the same bits in
+  /// either.
+  void set_block(std::size_t b);
   bool lattice_layout = false;
   avector<Real> lat_r0x, lat_r0y, lat_inv_r0;
 

@@ -8,7 +8,7 @@
 //    aligned to array_alignment; entries past the real particles are padding
 //    and must hold inert values: inv_m = inv_i = 0, finite state;
 //  * neighbour tables are slot-major: slot k of particle i lives at
-//    k * stride + i. Every particle has `slots` slots; unused slots point at
+//    k * stride + i (or blocked, see neighbour_view::block). Every particle has `slots` slots; unused slots point at
 //    the particle itself with r0 = (re, 0) and inv_r0 = 1 / re, which gives
 //    weight w = re/|r0| - 1 = 0 exactly, hence no force and no NaN;
 //  * the table is a full list: bond (i, j) appears in the slots of i with r0
@@ -54,20 +54,20 @@ struct neighbour_view {
   /// neighbours j0, j0+1, ... in slot k (then loaded contiguously instead of
   /// gathered), else -1. Never set for a slot pointing at its own group.
   const std::int32_t* runs = nullptr;
-  /// Where slot k of particle i lives. 0 (the default, and what the elastic
-  /// kernels require): slot-major, k * stride + i. Otherwise blocked
-  /// (array of structures of arrays, read by the failure kernels): blocks of
-  /// `block` consecutive particles (a multiple of every batch width, e.g.
-  /// max_lanes), each holding its slots one after the other,
-  ///   (i / block) * block * slots + k * block + i % block,
+  /// Where slot k of particle i lives: 0 (the default) slot-major,
+  /// k * stride + i; max_lanes: blocked (an array of structures of arrays),
+  /// blocks of max_lanes consecutive particles, each holding its slots one
+  /// after the other,
+  ///   (i / max_lanes) * max_lanes * slots + k * max_lanes + i % max_lanes,
   /// so that a batch streams one contiguous run per array instead of one
-  /// per slot. j (and every per-slot array read with this view) follows it.
+  /// per slot. j and every per-slot array read with this view (r0x, r0y,
+  /// inv_r0, a failure scene's bond state) follow it. No other value.
   std::size_t block = 0;
   /// First entry of particle i (slot 0); slot k is at slot_base(i) + k * slot_step().
   std::size_t slot_base(std::size_t i) const noexcept {
-    return block ? (i / block) * (block * std::size_t(slots)) + i % block : i;
+    return block ? (i / max_lanes) * (max_lanes * std::size_t(slots)) + i % max_lanes : i;
   }
-  std::size_t slot_step() const noexcept { return block ? block : stride; }
+  std::size_t slot_step() const noexcept { return block ? max_lanes : stride; }
   std::size_t at(int k, std::size_t i) const noexcept {
     return slot_base(i) + std::size_t(k) * slot_step();
   }

@@ -82,7 +82,7 @@ model<Real> pair_body(double D = 1.0) {
 template <class Real>
 std::size_t slot_of(const model<Real>& m, std::size_t i, std::size_t j) {
   for (int k = 0; k < m.slots; ++k)
-    if (std::size_t(m.nbr[std::size_t(k) * m.stride + i]) == j) return std::size_t(k) * m.stride + i;
+    if (std::size_t(m.nbr[m.slot(k, i)]) == j) return m.slot(k, i);
   FAIL("no slot from " << i << " to " << j);
   return 0;
 }
@@ -152,7 +152,7 @@ TEMPLATE_TEST_CASE("failure kernels: both ends of a bond decide alike and keep r
   std::size_t checked = 0;
   for (std::size_t i = 0; i < m.n; ++i)
     for (int k = 0; k < m.slots; ++k) {
-      const std::size_t off = std::size_t(k) * m.stride + i;
+      const std::size_t off = m.slot(k, i);
       const std::size_t j = std::size_t(m.nbr[off]);
       if (j == i || j >= m.n) continue;
       const std::size_t back = slot_of(m, j, i);

@@ -310,8 +310,8 @@ TEST_CASE("the failure step is bitwise the same for 1, 2 and 4 threads and the s
     REQUIRE(got.size() == ref.size());
     CHECK(std::memcmp(got.data(), ref.data(), got.size() * sizeof(double)) == 0);
   }
-  // the bond tables slot-major (the model's layout) and in blocks of 32
-  for (std::size_t block : {std::size_t(0), 2 * max_lanes}) {
+  // the bond tables slot-major
+  for (std::size_t block : {std::size_t(0)}) {
     tbb_executor ex(2);
     std::vector<double> got;
     run(ex, got, block);
@@ -378,7 +378,7 @@ TEST_CASE("the virial stress of a failure body: the elastic one while intact; fi
       REQUIRE(std::isfinite(b[i]));
       REQUIRE(std::isfinite(c[i]));
       bool bonded = false;
-      for (int k = 0; k < m.slots; ++k) bonded = bonded || bs.w[std::size_t(k) * m.stride + i] > 0;
+      for (int k = 0; k < m.slots; ++k) bonded = bonded || bs.w[sol.bond_neighbours().at(k, i)] > 0;
       if (!bonded && cv.count[i] == 0) {  // neither bonds nor contacts: no stress
         ++alone;
         CHECK(a[i] == 0);

@@ -88,7 +88,7 @@ neighbour_view<Real> view_of(const model<Real>& m, layout l) {
 template <class Real>
 int real_slots(const model<Real>& m, std::size_t i) {
   int c = 0;
-  for (int k = 0; k < m.slots; ++k) c += std::size_t(m.nbr[std::size_t(k) * m.stride + i]) != i;
+  for (int k = 0; k < m.slots; ++k) c += std::size_t(m.nbr[m.slot(k, i)]) != i;
   return c;
 }
 
@@ -166,7 +166,7 @@ template <class Real>
 bond_d bond_at(const model<Real>& m, std::size_t i, int k, const Real* p = nullptr) {
   const auto s = m.state();
   const auto pc = m.coeffs();
-  const std::size_t off = std::size_t(k) * m.stride + i;
+  const std::size_t off = m.slot(k, i);
   bond_d b;
   b.j = std::size_t(m.nbr[off]);
   const std::size_t j = b.j;

@@ -112,13 +112,13 @@ void every_bond_case(double re, isa k) {
   std::size_t bonds = 0;
   for (std::size_t i = 0; i < m.n; ++i)
     for (int kk = 0; kk < m.slots; ++kk) {
-      const std::size_t off = std::size_t(kk) * S + i;
+      const std::size_t off = m.slot(kk, i);
       const std::size_t j = std::size_t(m.nbr[off]);
       if (j <= i) continue;  // j == i: no bond in this slot; j < i: seen from j
       // the mirror slot
       int km = -1;
       for (int q = 0; q < m.slots; ++q)
-        if (std::size_t(m.nbr[std::size_t(q) * S + j]) == i) {
+        if (std::size_t(m.nbr[m.slot(q, j)]) == i) {
           REQUIRE(km < 0);  // a bond appears once in each row
           km = q;
         }
@@ -131,7 +131,7 @@ void every_bond_case(double re, isa k) {
         REQUIRE(same_bits(m.r0y[off], m.lat_r0y[std::size_t(kk)]));
         REQUIRE(same_bits(m.inv_r0[off], m.lat_inv_r0[std::size_t(kk)]));
       }
-      const std::size_t offm = std::size_t(km) * S + j;
+      const std::size_t offm = m.slot(km, j);
       REQUIRE(negated(m.r0x[offm], m.r0x[off]));
       REQUIRE(negated(m.r0y[offm], m.r0y[off]));
       REQUIRE(same_bits(m.inv_r0[offm], m.inv_r0[off]));

@@ -93,7 +93,7 @@ TEMPLATE_TEST_CASE("lattice generation: counts, slots, materials, bonds", "[mode
     for (std::size_t i = m.n; i < m.stride; ++i) {
       CHECK(m.inv_m[i] == 0);
       CHECK(m.inv_i[i] == 0);
-      for (int k = 0; k < m.slots; ++k) CHECK(std::size_t(m.nbr[std::size_t(k) * m.stride + i]) == i);
+      for (int k = 0; k < m.slots; ++k) CHECK(std::size_t(m.nbr[m.slot(k, i)]) == i);
     }
   }
   SECTION("wave-slope scene at D = 2") {
@@ -201,8 +201,8 @@ TEMPLATE_TEST_CASE("reorder keeps the physics (bitwise, by identity)", "[model][
       REQUIRE(same_bits(r.tq[b], m.tq[a]));
       // the same neighbours by identity, in the same slots
       for (int q = 0; q < m.slots; ++q) {
-        const std::size_t ja = std::size_t(m.nbr[std::size_t(q) * m.stride + a]);
-        const std::size_t jb = std::size_t(r.nbr[std::size_t(q) * r.stride + b]);
+        const std::size_t ja = std::size_t(m.nbr[m.slot(q, a)]);
+        const std::size_t jb = std::size_t(r.nbr[r.slot(q, b)]);
         REQUIRE(m.id[ja] == r.id[jb]);
       }
     }

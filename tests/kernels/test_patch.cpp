@@ -43,7 +43,7 @@ std::vector<char> interior_of(const model<Real>& m) {
     if (!f1[i]) continue;
     bool ok = true;
     for (int k = 0; k < m.slots; ++k) {
-      const std::size_t j = std::size_t(m.nbr[std::size_t(k) * m.stride + i]);
+      const std::size_t j = std::size_t(m.nbr[m.slot(k, i)]);
       if (j != i && !f1[j]) ok = false;
     }
     f2[i] = ok;
