@@ -106,6 +106,26 @@ neighbour_view<Real> model<Real>::neighbours_general() const {
   v.block = block;
   return v;
 }
+// Rows 0 .. rows-1 of the neighbour table (nbr, r0x, r0y, inv_r0): entry
+// src(k, i) moves to dst(k, i), its neighbour index through j_of.
+template <class Real>
+template <class Dst, class Src, class J>
+void model<Real>::move_slots(std::size_t rows, Dst dst, Src src, J j_of) {
+  auto nbr2 = nbr;
+  auto r0x2 = r0x, r0y2 = r0y, ir2 = inv_r0;
+  for (int k = 0; k < slots; ++k)
+    for (std::size_t i = 0; i < rows; ++i) {
+      const std::size_t d = dst(k, i), s = src(k, i);
+      nbr2[d] = j_of(nbr[s]);
+      r0x2[d] = r0x[s];
+      r0y2[d] = r0y[s];
+      ir2[d] = inv_r0[s];
+    }
+  nbr.swap(nbr2);
+  r0x.swap(r0x2);
+  r0y.swap(r0y2);
+  inv_r0.swap(ir2);
+}
 template <class Real>
 void model<Real>::set_block(std::size_t b) {
   if (b != 0 && b != max_lanes)
@@ -116,20 +136,8 @@ void model<Real>::set_block(std::size_t b) {
   to.stride = stride;
   to.slots = slots;
   to.block = b;
-  auto nbr2 = nbr;
-  auto r0x2 = r0x, r0y2 = r0y, ir2 = inv_r0;
-  for (int k = 0; k < slots; ++k)
-    for (std::size_t i = 0; i < stride; ++i) {
-      const std::size_t src = slot(k, i), dst = to.slot(k, i);
-      nbr2[dst] = nbr[src];
-      r0x2[dst] = r0x[src];
-      r0y2[dst] = r0y[src];
-      ir2[dst] = inv_r0[src];
-    }
-  nbr.swap(nbr2);
-  r0x.swap(r0x2);
-  r0y.swap(r0y2);
-  inv_r0.swap(ir2);
+  move_slots(stride, [&](int k, std::size_t i) { return to.slot(k, i); },
+             [&](int k, std::size_t i) { return slot(k, i); }, [](index_t<Real> j) { return j; });
   block = b;
   if (tiled) compute_runs();
 }
@@ -273,21 +281,9 @@ void model<Real>::reorder(std::span<const std::int32_t> perm) {
   for (int b = 0; b < 2; ++b)
     for (auto* a : {&ux[b], &uy[b], &th[b], &qs[b], &qc[b]}) permute(*a, perm, n);
   // neighbour rows move with their particle; indices are remapped
-  auto nbr2 = nbr;
-  auto r0x2 = r0x, r0y2 = r0y, ir2 = inv_r0;
-  for (int k = 0; k < slots; ++k)
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t dst = slot(k, i);
-      const std::size_t src = slot(k, std::size_t(perm[i]));
-      nbr2[dst] = index_t<Real>(inv[std::size_t(nbr[src])]);
-      r0x2[dst] = r0x[src];
-      r0y2[dst] = r0y[src];
-      ir2[dst] = inv_r0[src];
-    }
-  nbr.swap(nbr2);
-  r0x.swap(r0x2);
-  r0y.swap(r0y2);
-  inv_r0.swap(ir2);
+  move_slots(n, [&](int k, std::size_t i) { return slot(k, i); },
+             [&](int k, std::size_t i) { return slot(k, std::size_t(perm[i])); },
+             [&](index_t<Real> j) { return index_t<Real>(inv[std::size_t(j)]); });
   for (std::size_t k = 0; k < n; ++k)
     if (id[k] >= 0) index_of_id[std::size_t(id[k])] = std::int32_t(k);
   if (tiled) compute_runs();

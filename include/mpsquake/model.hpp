@@ -170,6 +170,12 @@ class model {
   /// std::invalid_argument otherwise). The kernels give the same bits in
   /// either.
   void set_block(std::size_t b);
+
+ private:
+  template <class Dst, class Src, class J>
+  void move_slots(std::size_t rows, Dst dst, Src src, J j_of);
+
+ public:
   bool lattice_layout = false;
   avector<Real> lat_r0x, lat_r0y, lat_inv_r0;
 
