@@ -35,61 +35,96 @@ contact_candidates build_contact_candidates(const neighbour_view<Real>& nv,
     xmin = std::min(xmin, x[i]);
     ymin = std::min(ymin, y[i]);
   }
-  // cells of size `radius` over the bounding box, sorted by Morton key; a
-  // run-out of any length only makes the keys larger (21 bits per axis of
-  // cell index would be 2 million cells: beyond that the coordinates are
-  // folded, which only adds candidates that the distance test rejects)
+  // cells of size `radius` over the bounding box
   const double h = radius;
   auto cell = [&](double v, double v0) {
     const double q = std::floor((v - v0) / h);
     return std::uint32_t(std::min(q, double(std::numeric_limits<std::uint32_t>::max() - 2)));
   };
-  struct entry {
-    std::uint64_t key;
-    std::int32_t i;
-  };
-  std::vector<entry> e;
-  e.reserve(n);
   std::vector<std::uint32_t> cx(n), cy(n);
+  std::uint32_t cxmax = 0, cymax = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!g.real[i]) continue;
     cx[i] = cell(x[i], xmin) + 1;  // +1: the neighbour cell -1 stays unsigned
     cy[i] = cell(y[i], ymin) + 1;
-    e.push_back({morton_key(cx[i], cy[i]), std::int32_t(i)});
+    cxmax = std::max(cxmax, cx[i]);
+    cymax = std::max(cymax, cy[i]);
   }
-  std::sort(e.begin(), e.end(), [](const entry& a, const entry& b) {
-    return a.key < b.key || (a.key == b.key && a.i < b.i);
-  });
   const double r2 = radius * radius;
-  std::vector<std::vector<std::int32_t>> lists(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!g.real[i]) continue;
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const std::uint64_t key = morton_key(cx[i] + std::uint32_t(dx), cy[i] + std::uint32_t(dy));
-        auto lo = std::lower_bound(e.begin(), e.end(), key,
-                                   [](const entry& a, std::uint64_t k) { return a.key < k; });
-        for (auto it = lo; it != e.end() && it->key == key; ++it) {
-          const std::size_t j = std::size_t(it->i);
-          if (j <= i) continue;  // each pair once, added to both lists
-          if (g.fixed[i] && g.fixed[j]) continue;
-          const double ddx = x[j] - x[i], ddy = y[j] - y[i];
-          if (ddx * ddx + ddy * ddy >= r2) continue;
-          bool bonded = false;  // any bond slot, intact or broken
-          for (int k = 0; k < nv.slots && !bonded; ++k)
-            bonded = std::size_t(nv.j[nv.at(k, i)]) == j;
-          if (bonded) continue;
-          lists[i].push_back(std::int32_t(j));
-          lists[j].push_back(std::int32_t(i));
+  // the pairs (i < j) closer than radius, not both fixed, never bonded
+  std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
+  auto consider = [&](std::size_t i, std::size_t j) {
+    if (j <= i) return;  // each pair once
+    if (g.fixed[i] && g.fixed[j]) return;
+    const double ddx = x[j] - x[i], ddy = y[j] - y[i];
+    if (ddx * ddx + ddy * ddy >= r2) return;
+    for (int k = 0; k < nv.slots; ++k)  // any bond slot, intact or broken
+      if (std::size_t(nv.j[nv.at(k, i)]) == j) return;
+    pairs.push_back({std::int32_t(i), std::int32_t(j)});
+  };
+  const std::uint64_t ncx = std::uint64_t(cxmax) + 2, ncy = std::uint64_t(cymax) + 2;
+  if (ncx * ncy <= 4 * std::uint64_t(n) + 4096) {
+    // a dense grid over the bounding box (the usual case): particles counted
+    // into their cells, each neighbour cell found by its index
+    std::vector<std::int32_t> first(ncx * ncy + 1, 0), order;
+    for (std::size_t i = 0; i < n; ++i)
+      if (g.real[i]) ++first[std::uint64_t(cy[i]) * ncx + cx[i] + 1];
+    for (std::size_t q = 1; q < first.size(); ++q) first[q] += first[q - 1];
+    order.resize(std::size_t(first.back()));
+    std::vector<std::int32_t> fill(first.begin(), first.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      if (g.real[i]) order[std::size_t(fill[std::uint64_t(cy[i]) * ncx + cx[i]]++)] = std::int32_t(i);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!g.real[i]) continue;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const std::uint64_t cc = std::uint64_t(cy[i] + std::uint32_t(dy)) * ncx + (cx[i] + std::uint32_t(dx));
+          for (std::int32_t q = first[cc]; q < first[cc + 1]; ++q) consider(i, std::size_t(order[std::size_t(q)]));
         }
-      }
+    }
+  } else {
+    // a sparse box (a long run-out): cells sorted by Morton key, each
+    // neighbour cell found by a binary search; a run-out of any length only
+    // makes the keys larger (21 bits per axis of cell index would be 2
+    // million cells: beyond that the coordinates are folded, which only adds
+    // candidates that the distance test rejects)
+    struct entry {
+      std::uint64_t key;
+      std::int32_t i;
+    };
+    std::vector<entry> e;
+    e.reserve(n);
+    for (std::size_t i = 0; i < n; ++i)
+      if (g.real[i]) e.push_back({morton_key(cx[i], cy[i]), std::int32_t(i)});
+    std::sort(e.begin(), e.end(), [](const entry& a, const entry& b) {
+      return a.key < b.key || (a.key == b.key && a.i < b.i);
+    });
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!g.real[i]) continue;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const std::uint64_t key = morton_key(cx[i] + std::uint32_t(dx), cy[i] + std::uint32_t(dy));
+          auto lo = std::lower_bound(e.begin(), e.end(), key,
+                                     [](const entry& a, std::uint64_t k) { return a.key < k; });
+          for (auto it = lo; it != e.end() && it->key == key; ++it) consider(i, std::size_t(it->i));
+        }
+    }
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    std::sort(lists[i].begin(), lists[i].end());
-    c.start[i + 1] = c.start[i] + std::int32_t(lists[i].size());
+  // both directions into the CSR rows, each row sorted: the same list
+  // whichever search found the pairs
+  for (const auto& [i, j] : pairs) {
+    ++c.start[std::size_t(i) + 1];
+    ++c.start[std::size_t(j) + 1];
   }
-  c.j.reserve(std::size_t(c.start[n]));
-  for (std::size_t i = 0; i < n; ++i) c.j.insert(c.j.end(), lists[i].begin(), lists[i].end());
+  for (std::size_t i = 0; i < n; ++i) c.start[i + 1] += c.start[i];
+  c.j.resize(std::size_t(c.start[n]));
+  std::vector<std::int32_t> at(c.start.begin(), c.start.end() - 1);
+  for (const auto& [i, j] : pairs) {
+    c.j[std::size_t(at[std::size_t(i)]++)] = j;
+    c.j[std::size_t(at[std::size_t(j)]++)] = i;
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    std::sort(c.j.begin() + c.start[i], c.j.begin() + c.start[i + 1]);
   return c;
 }
 

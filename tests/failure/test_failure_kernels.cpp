@@ -445,3 +445,50 @@ TEMPLATE_TEST_CASE("contacts: a broken bond becomes a contact when the particles
   f.run(none);
   CHECK(f.fx[0] < 0);
 }
+
+TEMPLATE_TEST_CASE("contact candidates: the never-bonded pairs closer than the radius, from the dense "
+                   "grid and from the sparse search of a run-out, as a brute-force search finds them",
+                   "[contacts][candidates]", float, double) {
+  using Real = TestType;
+  contact_fixture<Real> f(build_lattice<Real>(kt::irregular_spec(2.1)));
+  auto& m = f.m;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);  // far enough for unbonded pairs to meet
+  for (std::size_t i = 0; i < m.n; ++i) m.set_displacement(i, u(rng) * m.D, u(rng) * m.D, 0);
+  const double radius = 1.3 * m.D;
+  auto brute = [&] {
+    std::vector<std::vector<std::int32_t>> l(m.n);
+    const auto s = m.state();
+    for (std::size_t i = 0; i < m.n; ++i)
+      for (std::size_t j = 0; j < m.n; ++j) {
+        if (i == j) continue;
+        const double dx = (m.x0[j] + double(s.ux[j])) - (m.x0[i] + double(s.ux[i]));
+        const double dy = (m.y0[j] + double(s.uy[j])) - (m.y0[i] + double(s.uy[i]));
+        if (dx * dx + dy * dy >= radius * radius) continue;
+        bool bonded = false;
+        for (int k = 0; k < m.slots; ++k) bonded = bonded || std::size_t(m.nbr[m.slot(k, i)]) == j;
+        if (!bonded) l[i].push_back(std::int32_t(j));
+      }
+    return l;
+  };
+  auto check = [&](const contact_candidates& c, const std::vector<std::vector<std::int32_t>>& want) {
+    REQUIRE(c.start.size() == m.n + 1);
+    std::size_t pairs = 0;
+    for (std::size_t i = 0; i < m.n; ++i) {
+      const std::vector<std::int32_t> got(c.j.begin() + c.start[i], c.j.begin() + c.start[i + 1]);
+      INFO("particle " << i);
+      CHECK(got == want[i]);
+      pairs += want[i].size();
+    }
+    return pairs / 2;
+  };
+  const std::size_t dense = check(f.candidates(radius), brute());
+  // one particle thrown 1e7 m away: the bounding box is then far too large
+  // for a dense grid
+  m.set_displacement(0, 1e7, 0, 0);
+  const std::size_t sparse = check(f.candidates(radius), brute());
+  std::printf("candidates: %zu pairs (dense grid), %zu (sparse search, one particle 1e7 m away)\n", dense,
+              sparse);
+  CHECK(dense > 30);
+  CHECK(sparse > 30);
+}
