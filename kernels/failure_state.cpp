@@ -18,8 +18,6 @@ bond_state<Real> bond_state<Real>::from_model(const model<Real>& m, std::size_t 
   const neighbour_view<Real> nv = m.neighbours();
   bond_state b;
   b.block = block;
-  neighbour_view<Real> to = nv;  // the layout written
-  to.block = block;
   b.j.assign(K * S, index_t<Real>(0));
   for (avector<Real>* a : {&b.r0x, &b.r0y, &b.sepx, &b.sepy, &b.w, &b.inv_r0})
     a->assign(K * S, Real(0));
@@ -27,7 +25,7 @@ bond_state<Real> bond_state<Real>::from_model(const model<Real>& m, std::size_t 
   for (std::size_t k = 0; k < K; ++k)
     for (std::size_t i = 0; i < S; ++i) {
       const std::size_t from = nv.at(int(k), i);  // the model's table, its own layout
-      const std::size_t off = to.at(int(k), i);
+      const std::size_t off = slot_index(block, m.slots, S, int(k), i);  // the layout written
       const Real rx = lat ? nv.lattice_r0x[k] : nv.r0x[from];
       const Real ry = lat ? nv.lattice_r0y[k] : nv.r0y[from];
       const Real inv = lat ? nv.lattice_inv_r0[k] : nv.inv_r0[from];

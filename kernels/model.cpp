@@ -132,11 +132,7 @@ void model<Real>::set_block(std::size_t b) {
     throw std::invalid_argument("model::set_block: " + std::to_string(b) + ": expected 0 (slot-major) or " +
                                 std::to_string(max_lanes) + " (blocked)");
   if (b == block) return;
-  model<Real> to;  // only for its slot() in the new layout
-  to.stride = stride;
-  to.slots = slots;
-  to.block = b;
-  move_slots(stride, [&](int k, std::size_t i) { return to.slot(k, i); },
+  move_slots(stride, [&](int k, std::size_t i) { return slot_index(b, slots, stride, k, i); },
              [&](int k, std::size_t i) { return slot(k, i); }, [](index_t<Real> j) { return j; });
   block = b;
   if (tiled) compute_runs();

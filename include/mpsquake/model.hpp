@@ -161,11 +161,7 @@ class model {
   /// Where entry (k, i) of nbr, r0x, r0y, inv_r0 lives (neighbour_view::block):
   /// 0 slot-major, max_lanes blocked. slot(k, i) gives the index.
   std::size_t block = 0;
-  std::size_t slot(int k, std::size_t i) const noexcept {
-    return block ? (i / max_lanes) * (max_lanes * std::size_t(slots)) + std::size_t(k) * max_lanes +
-                       i % max_lanes
-                 : std::size_t(k) * stride + i;
-  }
+  std::size_t slot(int k, std::size_t i) const noexcept { return slot_index(block, slots, stride, k, i); }
   /// Re-lays the neighbour table in the layout `b` (0 or max_lanes; throws
   /// std::invalid_argument otherwise). The kernels give the same bits in
   /// either.

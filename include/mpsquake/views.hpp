@@ -22,6 +22,16 @@
 
 namespace mpsquake {
 
+/// Index of slot k of particle i in a per-slot table of `slots` slots for
+/// `stride` particles: block 0 slot-major (k * stride + i), block max_lanes
+/// blocked (neighbour_view::block).
+inline std::size_t slot_index(std::size_t block, int slots, std::size_t stride, int k,
+                              std::size_t i) noexcept {
+  return block ? (i / max_lanes) * (max_lanes * std::size_t(slots)) + std::size_t(k) * max_lanes +
+                     i % max_lanes
+               : std::size_t(k) * stride + i;
+}
+
 /// Bond topology and reference vectors (Eqs. 1, 10). r0 is the reference
 /// vector X_j - X_i (later: the slipped reference, Eq. 34); the current bond
 /// vector is r_ij = r0 + (u_j - u_i), formed from small numbers only, so that
@@ -68,9 +78,7 @@ struct neighbour_view {
     return block ? (i / max_lanes) * (max_lanes * std::size_t(slots)) + i % max_lanes : i;
   }
   std::size_t slot_step() const noexcept { return block ? max_lanes : stride; }
-  std::size_t at(int k, std::size_t i) const noexcept {
-    return slot_base(i) + std::size_t(k) * slot_step();
-  }
+  std::size_t at(int k, std::size_t i) const noexcept { return slot_index(block, slots, stride, k, i); }
 };
 
 /// Per-particle constants derived from its material.
