@@ -152,7 +152,9 @@ TEMPLATE_TEST_CASE("state hash independent of executor, threads, grain, order an
     REQUIRE(tbb.concurrency() == 4);
     std::mutex mx;
     std::set<std::thread::id> ids;
-    for (int rep = 0; rep < 20 && ids.size() < 4; ++rep)
+    // up to 200 rounds (it stops once all 4 are seen): under ctest -j2 on 2
+    // cores a worker can miss 20 rounds of 64 short chunks (seen once in CI)
+    for (int rep = 0; rep < 200 && ids.size() < 4; ++rep)
       tbb.parallel_for(64 * 16, 16, [&](std::size_t, std::size_t) {
         std::this_thread::sleep_for(std::chrono::microseconds(200));
         std::lock_guard<std::mutex> lk(mx);
