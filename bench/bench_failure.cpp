@@ -17,10 +17,11 @@
 //                      the state: u, theta ~ 1e-5, v ~ 1e-2 m/s, random
 //     elastic_lattice  the same on the lattice layout (what build_lattice gives an
 //                      elastic scene by default): for reference
-//     failure          failure_solver on the same body and state, failure on but
-//                      nothing failing (cohesion 1e12 Pa), no gravity: the cost of
-//                      having failure enabled
-//     failing          failure_solver on a body that is failing: every batch
+//     failure          failure_solver on the body of elastic_lattice (the lattice
+//                      layout, as the failure scenes build theirs: build_scene_body),
+//                      failure on but nothing failing (cohesion 1e12 Pa), no
+//                      gravity: the cost of having failure enabled
+//     failing          failure_solver on a body that is failing (lattice layout): every batch
 //                      starts from the same saved state (u uniform in +-2 % of D
 //                      per component, theta in +-0.02, v = 0; cohesion 0.3 MPa,
 //                      phi = 30 deg), takes one untimed step (the first build of
@@ -29,6 +30,10 @@
 //                      timed (PauseTiming). Counters: slipping bonds per step,
 //                      bonds broken per step, contacts (mean over the timed
 //                      steps), candidate builds per step, as fractions of the bonds
+//     <variant>_morton the same four on the block stored in the Morton order of
+//                      cells of re (particle_order::morton) instead of row by row
+//                      (particle_order::rows, the default): the neighbours of a
+//                      batch gathered instead of loaded as contiguous runs
 //   BM_ContactShare/<failure|failing>/<N>/<threads>
 //     the same two workloads; counters: the share of the step's wall time in each
 //     node from failure_solver::timings() (share_candidates, share_pressure,
@@ -57,6 +62,7 @@
 #include <cstdlib>
 #include <exception>
 #include <map>
+#include <tuple>
 #include <memory>
 #include <random>
 #include <string>
@@ -106,8 +112,10 @@ material soil(double cohesion) {
   return m;
 }
 
-model<double> block(block_size b, double cohesion, bool lattice_layout) {
+model<double> block(block_size b, double cohesion, bool lattice_layout,
+                    particle_order order = particle_order::rows) {
   lattice_spec s;
+  s.order = order;
   s.D = 1;
   s.re_over_D = 2.1;
   s.domain = polygon::rectangle(0, 0, double(b.nx), double(b.ny));
@@ -140,21 +148,21 @@ void perturb_large(model<double>& m) {
 
 // One model per (kind, N), built on first use and copied by each benchmark.
 enum class body_kind { small_general, small_lattice, failing };
-const model<double>& cached_body(body_kind k, block_size b) {
-  static std::map<std::pair<int, std::size_t>, std::unique_ptr<model<double>>> cache;
-  auto& slot = cache[{int(k), b.n()}];
+const model<double>& cached_body(body_kind k, block_size b, particle_order o) {
+  static std::map<std::tuple<int, std::size_t, int>, std::unique_ptr<model<double>>> cache;
+  auto& slot = cache[{int(k), b.n(), int(o)}];
   if (!slot) {
     switch (k) {
       case body_kind::small_general:
-        slot = std::make_unique<model<double>>(block(b, 1e12, false));
+        slot = std::make_unique<model<double>>(block(b, 1e12, false, o));
         perturb_small(*slot);
         break;
       case body_kind::small_lattice:
-        slot = std::make_unique<model<double>>(block(b, 1e12, true));
+        slot = std::make_unique<model<double>>(block(b, 1e12, true, o));
         perturb_small(*slot);
         break;
       case body_kind::failing:
-        slot = std::make_unique<model<double>>(block(b, failing_cohesion, false));
+        slot = std::make_unique<model<double>>(block(b, failing_cohesion, true, o));
         perturb_large(*slot);
         break;
     }
@@ -196,8 +204,10 @@ void share_counters(benchmark::State& st, const failure_timings& a, const failur
 
 // ------------------------------------------------------------ step scaling
 
-void BM_Elastic(benchmark::State& st, block_size b, bool lattice, unsigned threads) {
-  model<double> m = cached_body(lattice ? body_kind::small_lattice : body_kind::small_general, b);
+const char* order_name(particle_order o) { return o == particle_order::rows ? "rows" : "Morton"; }
+
+void BM_Elastic(benchmark::State& st, block_size b, bool lattice, unsigned threads, particle_order o) {
+  model<double> m = cached_body(lattice ? body_kind::small_lattice : body_kind::small_general, b, o);
   elastic_solver<double> sol(m, block_dt(), block_limit(), exec(threads), {best_isa(), grain, true});
   sol.step(2);
   const auto t0 = std::chrono::steady_clock::now();
@@ -208,12 +218,14 @@ void BM_Elastic(benchmark::State& st, block_size b, bool lattice, unsigned threa
   const double sec = seconds_since(t0);
   rate_counters(st, double(m.particles()), double(st.iterations()), sec);
   st.counters["bonds"] = double(m.bond_count());
-  st.SetLabel(std::string(isa_name(best_isa())) + (lattice ? ", lattice layout" : ", general layout"));
+  st.SetLabel(std::string(isa_name(best_isa())) + (lattice ? ", lattice layout" : ", general layout") +
+              ", " + order_name(o) + " order");
 }
 
 // failure on, nothing failing: the state stays the small elastic one
-void BM_FailureQuiet(benchmark::State& st, block_size b, bool shares, unsigned threads) {
-  model<double> m = cached_body(body_kind::small_general, b);
+void BM_FailureQuiet(benchmark::State& st, block_size b, bool shares, unsigned threads,
+                     particle_order o) {
+  model<double> m = cached_body(body_kind::small_lattice, b, o);
   failure_solver_options fo;
   fo.grain = grain;
   failure_solver<double> sol(m, block_dt(), block_limit(), exec(threads), fo);
@@ -235,12 +247,13 @@ void BM_FailureQuiet(benchmark::State& st, block_size b, bool shares, unsigned t
   st.counters["contacts"] = double(sol.stats().contacts);
   st.counters["candidate_builds"] = double(sol.stats().candidate_builds);
   if (shares) share_counters(st, t_start, sol.timings());
-  st.SetLabel(std::string(isa_name(best_isa())) + ", cohesion 1e12 Pa, no gravity");
+  st.SetLabel(std::string(isa_name(best_isa())) + ", cohesion 1e12 Pa, no gravity, " + order_name(o) +
+              " order");
 }
 
 // actively failing: batches of `failing_batch` timed steps from the saved state
-void BM_Failing(benchmark::State& st, block_size b, bool shares, unsigned threads) {
-  const model<double>& saved = cached_body(body_kind::failing, b);
+void BM_Failing(benchmark::State& st, block_size b, bool shares, unsigned threads, particle_order o) {
+  const model<double>& saved = cached_body(body_kind::failing, b, o);
   failure_solver_options fo;
   fo.grain = grain;
   double sec = 0;
@@ -301,7 +314,7 @@ void BM_Failing(benchmark::State& st, block_size b, bool shares, unsigned thread
   st.counters["candidate_builds_per_step"] = builds / ns;
   if (shares) share_counters(st, failure_timings{}, acc);
   st.SetLabel(std::string(isa_name(best_isa())) + ", " + std::to_string(failing_batch) +
-              " timed steps per batch from a saved state");
+              " timed steps per batch from a saved state, " + order_name(o) + " order");
 }
 
 // --------------------------------------------------------- centrifuge scene
@@ -403,12 +416,17 @@ void register_all(bool centrifuge_scene) {
   for (const block_size& b : block_sizes)
     for (unsigned t : {1u, 2u}) {
       const std::string tail = "/" + std::to_string(b.n()) + "/" + std::to_string(t);
-      common(benchmark::RegisterBenchmark(("BM_StepScaling/elastic" + tail).c_str(), BM_Elastic, b, false, t));
-      common(benchmark::RegisterBenchmark(("BM_StepScaling/elastic_lattice" + tail).c_str(), BM_Elastic, b, true, t));
-      common(benchmark::RegisterBenchmark(("BM_StepScaling/failure" + tail).c_str(), BM_FailureQuiet, b, false, t));
-      common(benchmark::RegisterBenchmark(("BM_StepScaling/failing" + tail).c_str(), BM_Failing, b, false, t));
-      common(benchmark::RegisterBenchmark(("BM_ContactShare/failure" + tail).c_str(), BM_FailureQuiet, b, true, t));
-      common(benchmark::RegisterBenchmark(("BM_ContactShare/failing" + tail).c_str(), BM_Failing, b, true, t));
+      const auto rows = particle_order::rows, morton = particle_order::morton;
+      common(benchmark::RegisterBenchmark(("BM_StepScaling/elastic" + tail).c_str(), BM_Elastic, b, false, t, rows));
+      common(benchmark::RegisterBenchmark(("BM_StepScaling/elastic_lattice" + tail).c_str(), BM_Elastic, b, true, t, rows));
+      common(benchmark::RegisterBenchmark(("BM_StepScaling/failure" + tail).c_str(), BM_FailureQuiet, b, false, t, rows));
+      common(benchmark::RegisterBenchmark(("BM_StepScaling/failing" + tail).c_str(), BM_Failing, b, false, t, rows));
+      common(benchmark::RegisterBenchmark(("BM_StepScaling/elastic_morton" + tail).c_str(), BM_Elastic, b, false, t, morton));
+      common(benchmark::RegisterBenchmark(("BM_StepScaling/elastic_lattice_morton" + tail).c_str(), BM_Elastic, b, true, t, morton));
+      common(benchmark::RegisterBenchmark(("BM_StepScaling/failure_morton" + tail).c_str(), BM_FailureQuiet, b, false, t, morton));
+      common(benchmark::RegisterBenchmark(("BM_StepScaling/failing_morton" + tail).c_str(), BM_Failing, b, false, t, morton));
+      common(benchmark::RegisterBenchmark(("BM_ContactShare/failure" + tail).c_str(), BM_FailureQuiet, b, true, t, rows));
+      common(benchmark::RegisterBenchmark(("BM_ContactShare/failing" + tail).c_str(), BM_Failing, b, true, t, rows));
     }
   if (!centrifuge_scene) return;
   for (unsigned t : {1u, 2u}) {

@@ -22,34 +22,65 @@ struct failure_body {
 
   struct kin {
     I j;
+    std::ptrdiff_t j0;  // >= 0: the neighbours are j0 .. j0 + W - 1 (a run), else gathered
     B ex, ey, rx, ry, rr, w, inv_r0, r0x, r0y, h, sn;
   };
+
+  // neighbour data of a slot: one contiguous load on a run (nv.runs), else a
+  // gather; data movement only, the same values either way
+  static inline B fetch(const Real* a, const kin& b) {
+    return b.j0 >= 0 ? P::load_run(a + b.j0) : P::gather(a, b.j);
+  }
 
   // u_ij = r_ij - R(theta_ij) r0 with r_ij = sep + (u_j - u_i):
   //   u = (du + (sep - r0)) + (1 - cos) r0 + sin J^T r0
   // (for r0 = sep this is the elastic kernels' du + (1 - cos) r0 + sin J^T r0,
   // bitwise: sep - r0 = 0 and du + 0 = du).
-  // off: slot k of the batch at i, nv.at(k, i) (either layout of the view)
+  // off: slot k of the batch at i, nv.at(k, i) (either layout of the view);
+  // Lat: sep and inv_r0 from the per-slot constants (bs.slot_*)
+  template <bool Lat>
   static inline kin kinematics(const neighbour_view<Real>& nv, const bond_state_view<Real>& bs,
                                const state_view<Real>& s, const B& uxi, const B& uyi,
-                               const B& qsi, const B& qci, std::size_t off) {
+                               const B& qsi, const B& qci, std::size_t i, int k,
+                               std::size_t off, Real pc_re) {
     const B two = P::set1(Real(2));
     kin b;
     b.j = P::load_index(nv.j + off);
-    const B dux = P::gather(s.ux, b.j) - uxi;
-    const B duy = P::gather(s.uy, b.j) - uyi;
-    const B qsj = P::gather(s.qs, b.j);
-    const B qcj = P::gather(s.qc, b.j);
+    b.j0 = -1;
+    if (nv.runs) {
+      const std::int32_t r = nv.runs[(i / max_lanes) * std::size_t(nv.slots) + std::size_t(k)];
+      if (r >= 0) b.j0 = std::ptrdiff_t(r) + std::ptrdiff_t(i % max_lanes);
+    }
+    const B dux = fetch(s.ux, b) - uxi;
+    const B duy = fetch(s.uy, b) - uyi;
+    const B qsj = fetch(s.qs, b);
+    const B qcj = fetch(s.qc, b);
     const B sig = qsi * qcj + qci * qsj;
     const B gam = qci * qcj - qsi * qsj;
     b.h = two * (sig * sig);
     b.sn = two * (sig * gam);
-    b.r0x = P::load(bs.r0x + off);
-    b.r0y = P::load(bs.r0y + off);
-    const B sx = P::load(bs.sepx + off);
-    const B sy = P::load(bs.sepy + off);
-    b.inv_r0 = P::load(bs.inv_r0 + off);
-    b.w = P::load(bs.w + off);
+    B sx, sy;
+    if constexpr (Lat) {
+      sx = P::set1(bs.slot_sepx[k]);
+      sy = P::set1(bs.slot_sepy[k]);
+      b.inv_r0 = P::set1(bs.slot_inv_r0[k]);
+    } else {
+      sx = P::load(bs.sepx + off);
+      sy = P::load(bs.sepy + off);
+      b.inv_r0 = P::load(bs.inv_r0 + off);
+    }
+    if (bs.changed && bs.changed[(i / max_lanes) * std::size_t(nv.slots) + std::size_t(k)] == 0) {
+      // as built (see bond_state_view::changed): r0 = sep, w from 1/|r0|
+      // exactly as bond_state::from_model computes it
+      b.r0x = sx;
+      b.r0y = sy;
+      const B w0 = P::set1(pc_re) * b.inv_r0 - P::set1(Real(1));
+      b.w = P::select(w0 > P::set1(Real(0)), w0, P::set1(Real(0)));
+    } else {
+      b.r0x = P::load(bs.r0x + off);
+      b.r0y = P::load(bs.r0y + off);
+      b.w = P::load(bs.w + off);
+    }
     b.rx = sx + dux;
     b.ry = sy + duy;
     b.ex = ((dux + (sx - b.r0x)) + b.h * b.r0x) + b.sn * b.r0y;
@@ -58,6 +89,7 @@ struct failure_body {
     return b;
   }
 
+  template <bool Lat>
   static void pressure(const neighbour_view<Real>& nv, const bond_state_view<Real>& bs,
                        const material_view<Real>& mv, const state_view<Real>& s,
                        const pair_coeffs<Real>& pc, Real* p, std::size_t begin, std::size_t end) {
@@ -68,7 +100,7 @@ struct failure_body {
       B acc = P::set1(Real(0));
       const std::size_t base = nv.slot_base(i), step = nv.slot_step();
       for (int k = 0; k < nv.slots; ++k) {
-        const kin b = kinematics(nv, bs, s, uxi, uyi, qsi, qci, base + std::size_t(k) * step);
+        const kin b = kinematics<Lat>(nv, bs, s, uxi, uyi, qsi, qci, i, k, base + std::size_t(k) * step, pc.re);
         const B c = (b.ex * b.rx + b.ey * b.ry) / P::sqrt(b.rr);
         acc = acc + (b.w * c) * b.inv_r0;
       }
@@ -76,7 +108,7 @@ struct failure_body {
     }
   }
 
-  template <bool Jump>
+  template <bool Lat, bool Jump>
   static void force(const neighbour_view<Real>& nv, const bond_state_view<Real>& bs,
                     const strength_view<Real>& st, const material_view<Real>& mv,
                     const state_view<Real>& s, const pair_coeffs<Real>& pc, const Real* p,
@@ -99,17 +131,17 @@ struct failure_body {
       const std::size_t base = nv.slot_base(i), step = nv.slot_step();
       for (int k = 0; k < nv.slots; ++k) {
         const std::size_t off = base + std::size_t(k) * step;
-        kin b = kinematics(nv, bs, s, uxi, uyi, qsi, qci, off);
-        const B pj = P::gather(p, b.j);
-        const B mub = (mui + P::gather(mv.mu, b.j)) * half;
+        kin b = kinematics<Lat>(nv, bs, s, uxi, uyi, qsi, qci, i, k, off, pc.re);
+        const B pj = fetch(p, b);
+        const B mub = (mui + fetch(mv.mu, b)) * half;
         // stresses of the bond (Eqs. 32, 33)
         const B inv_len = one / P::sqrt(b.rr);  // one division for c and the unit vector
         const B c = (b.ex * b.rx + b.ey * b.ry) * inv_len;
         const B nx = b.rx * inv_len, ny = b.ry * inv_len;
         const B usx = b.ex - c * nx, usy = b.ey - c * ny;
         const B sig_n = (pi + pj) * half - ((two * mub) * c) * b.inv_r0;
-        const B cij = (ci + P::gather(st.coh, b.j)) * half;
-        const B tij = (ti + P::gather(st.tanphi, b.j)) * half;
+        const B cij = (ci + fetch(st.coh, b)) * half;
+        const B tij = (ti + fetch(st.tanphi, b)) * half;
         const B tau = ((two * mub) * P::sqrt(usx * usx + usy * usy)) * b.inv_r0;
         const B tmax = cij + P::max(sig_n, zero) * tij;
         const auto intact = b.w > zero;
@@ -122,9 +154,14 @@ struct failure_body {
         const B r0x = P::select(slip, b.r0x + kk * (cs * usx + b.sn * usy), b.r0x);
         const B r0y = P::select(slip, b.r0y + kk * (cs * usy - b.sn * usx), b.r0y);
         const B w = P::select(brk, zero, b.w);
-        P::store(bs.r0x + off, r0x);
-        P::store(bs.r0y + off, r0y);
-        P::store(bs.w + off, w);
+        // stored only where a lane slipped or broke: a quiet step writes no
+        // bond state (the same values: an unchanged lane keeps its bits)
+        if (P::any(P::lor(slip, brk))) {
+          P::store(bs.r0x + off, r0x);
+          P::store(bs.r0y + off, r0y);
+          P::store(bs.w + off, w);
+          if (bs.changed) bs.changed[(i / max_lanes) * std::size_t(nv.slots) + std::size_t(k)] = 1;
+        }
         nslip = nslip + P::select(slip, one, zero);
         nbrk = nbrk + P::select(brk, one, zero);
         // the force of the updated bond (operation order of force_pass)
@@ -180,10 +217,28 @@ struct failure_body {
                              const Real* p, const body_force_view<Real>& body,
                              const failure_counts<Real>& counts, const force_view<Real>& jump,
                              const force_view<Real>& out, std::size_t begin, std::size_t end) {
-    if (jump.fx)
-      force<true>(nv, bs, st, mv, s, pc, p, body, counts, jump, out, begin, end);
+    const bool lat = bs.slot_sepx != nullptr;
+    if (jump.fx) {
+      if (lat)
+        force<true, true>(nv, bs, st, mv, s, pc, p, body, counts, jump, out, begin, end);
+      else
+        force<false, true>(nv, bs, st, mv, s, pc, p, body, counts, jump, out, begin, end);
+    } else {
+      if (lat)
+        force<true, false>(nv, bs, st, mv, s, pc, p, body, counts, jump, out, begin, end);
+      else
+        force<false, false>(nv, bs, st, mv, s, pc, p, body, counts, jump, out, begin, end);
+    }
+  }
+
+  static void pressure_dispatch(const neighbour_view<Real>& nv, const bond_state_view<Real>& bs,
+                                const material_view<Real>& mv, const state_view<Real>& s,
+                                const pair_coeffs<Real>& pc, Real* p, std::size_t begin,
+                                std::size_t end) {
+    if (bs.slot_sepx)
+      pressure<true>(nv, bs, mv, s, pc, p, begin, end);
     else
-      force<false>(nv, bs, st, mv, s, pc, p, body, counts, jump, out, begin, end);
+      pressure<false>(nv, bs, mv, s, pc, p, begin, end);
   }
 };
 
@@ -201,7 +256,7 @@ struct failure_table {
 
 template <class Real, class P>
 failure_table<Real> make_failure_table() {
-  return {&failure_body<Real, P>::pressure, &failure_body<Real, P>::force_dispatch};
+  return {&failure_body<Real, P>::pressure_dispatch, &failure_body<Real, P>::force_dispatch};
 }
 
 template <class Real> failure_table<Real> failure_scalar_table();

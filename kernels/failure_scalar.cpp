@@ -15,6 +15,7 @@ struct scalar_pack {
   static B set1(Real v) { return v; }
   static B load(const Real* a) { return *a; }
   static void store(Real* a, B v) { *a = v; }
+  static B load_run(const Real* a) { return *a; }
   static I load_index(const I* a) { return *a; }
   static B gather(const Real* a, I j) { return a[j]; }
   static B sqrt(B v) { return std::sqrt(v); }
@@ -24,6 +25,7 @@ struct scalar_pack {
   static bool land(bool a, bool b) { return a && b; }
   static bool lor(bool a, bool b) { return a || b; }
   static bool lnot(bool a) { return !a; }
+  static bool any(bool a) { return a; }
 };
 
 template <class Real>

@@ -19,6 +19,7 @@ struct simd_pack {
   static B set1(Real v) { return B(v); }
   static B load(const Real* a) { return B::load_aligned(a); }
   static void store(Real* a, const B& v) { v.store_aligned(a); }
+  static B load_run(const Real* a) { return B::load_unaligned(a); }
   static I load_index(const index_t<Real>* a) { return a; }
   // W scalar loads assembled into a batch, not the hardware gather (slower
   // on Zen 4: see gather() in elastic_simd.hpp); the same values
@@ -35,6 +36,7 @@ struct simd_pack {
   static M land(const M& a, const M& b) { return a && b; }
   static M lor(const M& a, const M& b) { return a || b; }
   static M lnot(const M& a) { return !a; }
+  static bool any(const M& a) { return xsimd::any(a); }
 };
 
 }  // namespace mpsquake::detail

@@ -1,6 +1,7 @@
 // kernels/failure_state.cpp: the bond state and strength arrays of a scene
 // with failure, made from a model (see mpsquake/failure.hpp).
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -18,6 +19,7 @@ bond_state<Real> bond_state<Real>::from_model(const model<Real>& m, std::size_t 
   const neighbour_view<Real> nv = m.neighbours();
   bond_state b;
   b.block = block;
+  b.slots = m.slots;
   b.j.assign(K * S, index_t<Real>(0));
   for (avector<Real>* a : {&b.r0x, &b.r0y, &b.sepx, &b.sepy, &b.w, &b.inv_r0})
     a->assign(K * S, Real(0));
@@ -42,7 +44,53 @@ bond_state<Real> bond_state<Real>::from_model(const model<Real>& m, std::size_t 
       b.w[off] = w;
     }
   b.w_initial = b.w;
+  if (lat) {
+    b.lat_sepx.assign(nv.lattice_r0x, nv.lattice_r0x + K);
+    b.lat_sepy.assign(nv.lattice_r0y, nv.lattice_r0y + K);
+    b.lat_inv_r0.assign(nv.lattice_inv_r0, nv.lattice_inv_r0 + K);
+  }
+  b.compute_runs();
+  b.compute_changed(m);
   return b;
+}
+
+template <class Real>
+void bond_state<Real>::compute_runs() {
+  runs.clear();
+  if (slots == 0) return;  // no bonds at all
+  neighbour_view<Real> nv;
+  nv.stride = j.size() / std::size_t(slots);
+  nv.slots = slots;
+  nv.j = j.data();
+  nv.block = block;
+  runs = run_table(nv);
+}
+
+template <class Real>
+void bond_state<Real>::compute_changed(const model<Real>& m) {
+  changed.clear();
+  if (slots == 0) return;
+  const std::size_t S = j.size() / std::size_t(slots), K = std::size_t(slots), G = S / max_lanes;
+  changed.assign(G * K, 1);
+  if (m.tiled) return;  // holes: w depends on the neighbour's presence, always loaded
+  const Real re = Real(m.re);
+  for (std::size_t g = 0; g < G; ++g)
+    for (std::size_t k = 0; k < K; ++k) {
+      if (runs[g * K + k] < 0) continue;
+      bool same = true;
+      for (std::size_t l = 0; l < max_lanes && same; ++l) {
+        const std::size_t off = slot_index(block, slots, S, int(k), g * max_lanes + l);
+        // what the kernels compute for a clean entry (failure_body.hpp)
+        const Real inv = lat_inv_r0.empty() ? inv_r0[off] : lat_inv_r0[k];
+        const Real sx = lat_sepx.empty() ? sepx[off] : lat_sepx[k];
+        const Real sy = lat_sepy.empty() ? sepy[off] : lat_sepy[k];
+        const Real w0 = re * inv - Real(1);
+        const Real wg = w0 > Real(0) ? w0 : Real(0);
+        auto eq = [](Real a, Real b) { return std::memcmp(&a, &b, sizeof(Real)) == 0; };  // bitwise
+        same = eq(r0x[off], sx) && eq(r0y[off], sy) && eq(w[off], wg);
+      }
+      changed[g * K + k] = same ? 0 : 1;
+    }
 }
 
 template <class Real>
@@ -51,7 +99,7 @@ neighbour_view<Real> bond_state<Real>::neighbours(const model<Real>& m) const {
   nv.j = j.data();
   nv.block = block;
   nv.r0x = nv.r0y = nv.inv_r0 = nullptr;  // the failure kernels read the bond state's
-  nv.runs = nullptr;                      // (the elastic kernels' contiguous-run table)
+  nv.runs = runs.empty() ? nullptr : runs.data();  // of j (the same as the model's)
   if (m.tiled) nv.present = m.present.data();
   return nv;
 }

@@ -135,7 +135,7 @@ void model<Real>::set_block(std::size_t b) {
   move_slots(stride, [&](int k, std::size_t i) { return slot_index(b, slots, stride, k, i); },
              [&](int k, std::size_t i) { return slot(k, i); }, [](index_t<Real> j) { return j; });
   block = b;
-  if (tiled) compute_runs();
+  compute_runs();
 }
 template <class Real>
 neighbour_view<Real> model<Real>::neighbours() const {
@@ -145,27 +145,29 @@ neighbour_view<Real> model<Real>::neighbours() const {
     v.lattice_r0y = lat_r0y.data();
     v.lattice_inv_r0 = lat_inv_r0.data();
   }
-  if (tiled) {
-    v.present = present.data();
-    v.runs = runs.data();
-  }
+  if (tiled) v.present = present.data();
+  if (!runs.empty()) v.runs = runs.data();
   return v;
 }
 
 template <class Real>
-void model<Real>::compute_runs() {
-  const std::size_t groups = stride / max_lanes;
-  runs.assign(groups * std::size_t(slots), -1);
+avector<std::int32_t> run_table(const neighbour_view<Real>& nv) {
+  const std::size_t groups = nv.stride / max_lanes;
+  avector<std::int32_t> runs(groups * std::size_t(nv.slots), -1);
   for (std::size_t g = 0; g < groups; ++g)
-    for (int k = 0; k < slots; ++k) {
-      const std::size_t off = slot(int(k), g * max_lanes);  // the group's lanes follow it in either layout
-      const auto j0 = std::int64_t(nbr[off]);
+    for (int k = 0; k < nv.slots; ++k) {
+      const std::size_t off = nv.at(k, g * max_lanes);  // the group's lanes follow it in either layout
+      const auto j0 = std::int64_t(nv.j[off]);
       bool run = j0 != std::int64_t(g * max_lanes) && j0 >= 0 &&
-                 std::size_t(j0) + max_lanes <= stride;
-      for (std::size_t l = 1; run && l < max_lanes; ++l) run = std::int64_t(nbr[off + l]) == j0 + std::int64_t(l);
-      if (run) runs[g * std::size_t(slots) + std::size_t(k)] = std::int32_t(j0);
+                 std::size_t(j0) + max_lanes <= nv.stride;
+      for (std::size_t l = 1; run && l < max_lanes; ++l) run = std::int64_t(nv.j[off + l]) == j0 + std::int64_t(l);
+      if (run) runs[g * std::size_t(nv.slots) + std::size_t(k)] = std::int32_t(j0);
     }
+  return runs;
 }
+template avector<std::int32_t> run_table<float>(const neighbour_view<float>&);
+template avector<std::int32_t> run_table<double>(const neighbour_view<double>&);
+
 template <class Real>
 material_view<Real> model<Real>::material_data() const {
   return {mu.data(), lam.data(), inv_m.data(), inv_i.data()};
@@ -282,11 +284,12 @@ void model<Real>::reorder(std::span<const std::int32_t> perm) {
              [&](index_t<Real> j) { return index_t<Real>(inv[std::size_t(j)]); });
   for (std::size_t k = 0; k < n; ++k)
     if (id[k] >= 0) index_of_id[std::size_t(id[k])] = std::int32_t(k);
-  if (tiled) compute_runs();
+  compute_runs();
 }
 
 template <class Real>
 void model<Real>::morton_sort(double cell) {
+  order = particle_order::morton;
   if (n == 0) return;
   const double xmin = *std::min_element(x0.begin(), x0.begin() + long(n));
   const double ymin = *std::min_element(y0.begin(), y0.begin() + long(n));
@@ -311,13 +314,36 @@ void model<Real>::morton_sort(double cell) {
   reorder(perm);
 }
 
+template <class Real>
+void model<Real>::row_sort() {
+  order = particle_order::rows;
+  if (n == 0) return;
+  const double ymin = *std::min_element(y0.begin(), y0.begin() + long(n));
+  struct key_t {
+    long long row;
+    double x, y;
+    std::int32_t i;
+  };
+  std::vector<key_t> keys(n);
+  for (std::size_t i = 0; i < n; ++i) keys[i] = {std::llround((y0[i] - ymin) / D), x0[i], y0[i], std::int32_t(i)};
+  std::sort(keys.begin(), keys.end(), [](const key_t& a, const key_t& b) {
+    if (a.row != b.row) return a.row < b.row;
+    if (a.x != b.x) return a.x < b.x;
+    return a.y < b.y;
+  });
+  std::vector<std::int32_t> perm(n);
+  for (std::size_t k = 0; k < n; ++k) perm[k] = keys[k].i;
+  reorder(perm);
+}
+
 // ------------------------------------------------------------- building
 
 namespace {
 template <class Real>
 model<Real> build_impl(std::span<const point2> pts, std::span<const int> mi,
                        std::vector<material> mats, double D, double q, double px, double py,
-                       double cell_over_D, bool want_lattice, std::span<const char> hole) {
+                       double cell_over_D, bool want_lattice, std::span<const char> hole,
+                       particle_order order) {
   if (!(D > 0)) bad("lattice.D", "expected a spacing > 0 m");
   if (!(q > 1 && q < 8)) bad("lattice.re", "expected 1 < re/D < 8");
   if (pts.size() != mi.size()) bad("points", "one material index per point expected");
@@ -518,6 +544,7 @@ model<Real> build_impl(std::span<const point2> pts, std::span<const int> mi,
   for (std::size_t i = 0; i < m.n; ++i) m.present[i] = 1;
   if (!hole.empty()) {  // tiled: keep the given order, make the holes inert
     m.tiled = true;
+    m.order = particle_order::morton;  // of the tiles
     std::int32_t next = 0;
     for (std::size_t i = 0; i < m.n; ++i) {
       if (hole[i]) {
@@ -544,7 +571,10 @@ model<Real> build_impl(std::span<const point2> pts, std::span<const int> mi,
     m.compute_runs();
     return m;
   }
-  m.morton_sort((cell_over_D > 0 ? cell_over_D : q) * D);
+  if (order == particle_order::rows)
+    m.row_sort();
+  else
+    m.morton_sort((cell_over_D > 0 ? cell_over_D : q) * D);
   return m;
 }
 }  // namespace
@@ -552,8 +582,10 @@ model<Real> build_impl(std::span<const point2> pts, std::span<const int> mi,
 template <class Real>
 model<Real> build_from_points(std::span<const point2> pts, std::span<const int> mi,
                               std::vector<material> mats, double D, double q, double px,
-                              double py, double cell_over_D, bool want_lattice) {
-  return build_impl<Real>(pts, mi, std::move(mats), D, q, px, py, cell_over_D, want_lattice, {});
+                              double py, double cell_over_D, bool want_lattice,
+                              particle_order order) {
+  return build_impl<Real>(pts, mi, std::move(mats), D, q, px, py, cell_over_D, want_lattice, {},
+                          order);
 }
 
 lattice_sites lattice_points(const lattice_spec& s) {
@@ -633,7 +665,7 @@ model<Real> build_lattice(const lattice_spec& s) {
           src.push_back(it == where.end() ? std::size_t(-1) : it->second);
         }
     model<Real> m = build_impl<Real>(tp, tm, s.materials, s.D, s.re_over_D, s.period_x, s.period_y,
-                                     s.cell_over_D, true, hole);
+                                     s.cell_over_D, true, hole, particle_order::rows);
     // identities as in the untiled model: the index in the row-major site list
     for (std::size_t q = 0; q < m.n; ++q)
       if (!hole[q]) m.id[q] = std::int32_t(src[q]);
@@ -644,7 +676,7 @@ model<Real> build_lattice(const lattice_spec& s) {
     return m;
   }
   model<Real> m = build_from_points<Real>(pts, mi, s.materials, s.D, s.re_over_D, s.period_x,
-                                          s.period_y, s.cell_over_D, s.lattice_layout);
+                                          s.period_y, s.cell_over_D, s.lattice_layout, s.order);
   m.set_block(s.block);
   return m;
 }
@@ -693,6 +725,7 @@ model<To> convert(const model<From>& a) {
   b.block = a.block;
   b.lattice_layout = a.lattice_layout;
   b.tiled = a.tiled;
+  b.order = a.order;
   b.holes = a.holes;
   cv(a.present, b.present);
   b.runs = a.runs;
@@ -708,10 +741,10 @@ template model<float> build_lattice<float>(const lattice_spec&);
 template model<double> build_lattice<double>(const lattice_spec&);
 template model<float> build_from_points<float>(std::span<const point2>, std::span<const int>,
                                                std::vector<material>, double, double, double,
-                                               double, double, bool);
+                                               double, double, bool, particle_order);
 template model<double> build_from_points<double>(std::span<const point2>, std::span<const int>,
                                                  std::vector<material>, double, double, double,
-                                                 double, double, bool);
+                                                 double, double, bool, particle_order);
 template model<double> convert<double, float>(const model<float>&);
 template model<float> convert<float, double>(const model<double>&);
 template model<double> convert<double, double>(const model<double>&);

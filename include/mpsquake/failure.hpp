@@ -56,6 +56,20 @@ struct bond_state_view {
   const Real* sepy = nullptr;
   Real* w = nullptr;           ///< weight; 0: broken or empty
   const Real* inv_r0 = nullptr;
+  /// Lattice layout (slot k = lattice direction k for every particle): sep
+  /// and inv_r0 of slot k as per-slot constants, [slots] each, read instead
+  /// of the per-slot arrays above (the same values: three streams fewer).
+  /// nullptr: the per-slot arrays.
+  const Real* slot_sepx = nullptr;
+  const Real* slot_sepy = nullptr;
+  const Real* slot_inv_r0 = nullptr;
+  /// Optional, [stride / max_lanes][slots]: 0 where the max_lanes bonds of a
+  /// group in slot k are as built (r0 = sep, w = max(re inv_r0 - 1, 0)) and
+  /// their neighbours are a run (neighbour_view::runs); the kernels then take
+  /// r0 and w from sep and inv_r0 instead of loading them (the same values).
+  /// The force pass sets the entry to 1 when it changes a bond of the group.
+  /// nullptr: always loaded.
+  std::uint8_t* changed = nullptr;
 };
 
 /// The storage behind a bond_state_view, made from a model's neighbour
@@ -73,13 +87,32 @@ struct bond_state_view {
 template <class Real>
 struct bond_state {
   std::size_t block = 0;
+  int slots = 0;
   avector<index_t<Real>> j;
+  /// The run table of j (neighbour_view::runs): rebuild it (compute_runs)
+  /// whenever j changes.
+  avector<std::int32_t> runs;
+  void compute_runs();
+  /// bond_state_view::changed; rebuild it (compute_changed) after changing
+  /// r0, w or j outside the kernels (from_model builds it).
+  avector<std::uint8_t> changed;
+  void compute_changed(const model<Real>& m);
   avector<Real> r0x, r0y, sepx, sepy, w, inv_r0, w_initial;
+  /// The model's lattice vectors and their 1 / |r0| when it has the lattice
+  /// layout ([slots]; else empty): view() hands them to the kernels.
+  avector<Real> lat_sepx, lat_sepy, lat_inv_r0;
   /// In the model's own layout (m.block): m.neighbours() then indexes it too.
   static bond_state from_model(const model<Real>& m) { return from_model(m, m.block); }
   static bond_state from_model(const model<Real>& m, std::size_t block);
   bond_state_view<Real> view() {
-    return {r0x.data(), r0y.data(), sepx.data(), sepy.data(), w.data(), inv_r0.data()};
+    bond_state_view<Real> v{r0x.data(), r0y.data(), sepx.data(), sepy.data(), w.data(), inv_r0.data()};
+    if (!lat_sepx.empty()) {
+      v.slot_sepx = lat_sepx.data();
+      v.slot_sepy = lat_sepy.data();
+      v.slot_inv_r0 = lat_inv_r0.data();
+    }
+    if (!changed.empty()) v.changed = changed.data();
+    return v;
   }
   neighbour_view<Real> neighbours(const model<Real>& m) const;
 };

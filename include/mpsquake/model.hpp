@@ -65,6 +65,17 @@ struct region {
   int material = 0;
 };
 
+/// Order of the particles in memory (the index of each particle).
+///   rows    row by row: key (round((y - y_min) / D), x), so that a lattice
+///           row is stored left to right and the rows one after the other.
+///           The max_lanes particles of a batch then have consecutive
+///           neighbours in most slots (neighbour_view::runs): the kernels load
+///           them contiguously instead of gathering, and every array is read
+///           as a few streams (the hardware prefetcher keeps up at any size).
+///   morton  the Morton order of cells of cell_over_D (the neighbours of a
+///           batch are gathered; a cache-friendly order for gathers).
+enum class particle_order { rows, morton };
+
 struct lattice_spec {
   double D = 1;            ///< lattice spacing = particle diameter (m)
   double re_over_D = 2.1;  ///< influence radius re / D (2.1: 12 neighbours, 3.1: 28)
@@ -80,6 +91,8 @@ struct lattice_spec {
   /// the period with the minimum-image reference vector.
   double period_x = 0;
   double period_y = 0;
+  /// Order of the particles (ignored with tiled storage, which has its own).
+  particle_order order = particle_order::rows;
   /// Cells for the Morton order, in units of D (0: one cell per re).
   double cell_over_D = 0;
   /// Use the lattice layout of the neighbour table when every bond is a
@@ -106,6 +119,12 @@ int lattice_neighbours(double re_over_D);
 
 /// Interleaves the bits of (ix, iy): the Morton key of a cell.
 std::uint64_t morton_key(std::uint32_t ix, std::uint32_t iy) noexcept;
+
+/// The run table of a neighbour table (neighbour_view::runs), either layout:
+/// for each group of max_lanes particles and slot k the first neighbour
+/// index when the group's neighbours in slot k are consecutive, else -1.
+template <class Real>
+avector<std::int32_t> run_table(const neighbour_view<Real>& nv);
 
 template <class Real>
 class model {
@@ -179,12 +198,13 @@ class model {
   bool tiled = false;
   std::size_t holes = 0;
   avector<Real> present;            ///< 1 particle, 0 hole or padding
-  avector<std::int32_t> runs;       ///< see neighbour_view::runs
+  /// see neighbour_view::runs; kept for any order (rebuilt by reorder, set_block)
+  avector<std::int32_t> runs;
   /// Real particles (n counts the holes of a tiled model too).
   std::size_t particles() const noexcept { return n - holes; }
   bool is_hole(std::size_t i) const noexcept { return id[i] < 0; }
   /// Rebuilds the run table from the neighbour table.
-  void compute_runs();
+  void compute_runs() { runs = run_table(neighbours_general()); }
 
   pair_coeffs<Real> coeffs() const;
   /// The view the kernels should use (lattice layout when the model has it).
@@ -211,9 +231,13 @@ class model {
 
   /// Sorts the particles into the Morton order of their cells of size `cell`.
   void morton_sort(double cell);
+  /// Sorts the particles row by row (particle_order::rows).
+  void row_sort();
+  /// The order the model was built in (a re-sort keeps it).
+  particle_order order = particle_order::rows;
 };
 
-/// Generates the lattice, materials and bonds of `spec`, Morton-sorted.
+/// Generates the lattice, materials and bonds of `spec`, in spec.order.
 /// Throws std::invalid_argument with the offending field on bad input.
 /// The lattice sites of a spec: the centres (D/2 + i D, D/2 + j D) inside
 /// the domain, row by row, with the material of the last region holding
@@ -234,7 +258,8 @@ template <class Real>
 model<Real> build_from_points(std::span<const point2> points, std::span<const int> material_index,
                               std::vector<material> materials, double D, double re_over_D,
                               double period_x = 0, double period_y = 0, double cell_over_D = 0,
-                              bool lattice_layout = true);
+                              bool lattice_layout = true,
+                              particle_order order = particle_order::rows);
 
 /// The same model in another precision (the same bonds and order).
 template <class To, class From>

@@ -36,9 +36,11 @@ struct fixture {
       st.tanphi[i] = Real(std::tan(phi_deg * std::numbers::pi / 180));
     }
   }
-  void run(isa k, bool with_jump = true) {
-    const auto nv = m.neighbours();
-    const auto bv = bs.view();
+  void run(isa k, bool with_jump = true, bool use_runs = true, bool use_changed = true) {
+    auto nv = m.neighbours();
+    if (!use_runs) nv.runs = nullptr;  // every neighbour load gathered
+    auto bv = bs.view();
+    if (!use_changed) bv.changed = nullptr;  // every bond's r0 and w loaded
     failure_pressure_pass<Real>(k, nv, bv, m.material_data(), m.state(), m.coeffs(), p.data(), 0,
                                 m.stride);
     const force_view<Real> jump =
@@ -140,6 +142,70 @@ TEMPLATE_TEST_CASE("failure kernels: every SIMD set equals the scalar twin bitwi
     CHECK(same_bits(f.jx, ref.jx));
     CHECK(same_bits(f.jt, ref.jt));
   }
+}
+
+TEMPLATE_TEST_CASE("failure kernels: contiguous runs and as-built bonds load what the gathers load, bitwise",
+                   "[failure][twins][runs]", float, double) {
+  using Real = TestType;
+  // a block 64 x 12 D, general and lattice layout (the failure scenes' models)
+  auto body = [](bool lattice) {
+    lattice_spec s = kt::rectangle_spec(64, 12, 2.1);
+    s.lattice_layout = lattice;
+    model<Real> m = build_lattice<Real>(s);
+    std::mt19937_64 rng(7);
+    kt::state_opts o;
+    o.du = 0.04;
+    o.dth = 0.05;
+    kt::randomize(m, rng, o);
+    // the right part unstrained: its bonds stay as built
+    for (std::size_t i = 0; i < m.n; ++i)
+      if (m.x0[i] > 40) m.set_displacement(i, 0, 0, 0);
+    return m;
+  };
+  for (bool lattice : {false, true})
+    for (isa k : available_isas()) {
+      INFO("isa " << isa_name(k) << (lattice ? ", lattice layout" : ", general layout"));
+      // reference: every neighbour gathered, every bond's r0 and w loaded;
+      // two passes, so that the second sees the bonds the first changed
+      fixture<Real> ref(body(lattice));
+      ref.set_strength(2.0e6, 30);
+      REQUIRE(ref.m.order == particle_order::rows);
+      std::size_t runs = 0, clean = 0;
+      for (auto r : ref.m.runs) runs += r >= 0;
+      for (auto c : ref.bs.changed) clean += c == 0;
+      INFO(100.0 * double(runs) / double(ref.m.runs.size()) << " % of the slot groups are runs, "
+           << 100.0 * double(clean) / double(ref.bs.changed.size()) << " % as built");
+      REQUIRE(2 * runs > ref.m.runs.size());
+      REQUIRE(clean == runs);  // at the start every run is as built
+      ref.run(k, true, false, false);
+      REQUIRE(ref.count(ref.slipped) > 20);
+      REQUIRE(ref.count(ref.broken) > 20);
+      ref.run(k, true, false, false);
+      for (auto [use_runs, use_changed] : {std::pair{true, true}, {true, false}, {false, true}}) {
+        INFO("runs " << use_runs << ", as-built flags " << use_changed);
+        fixture<Real> f(body(lattice));
+        f.set_strength(2.0e6, 30);
+        f.run(k, true, use_runs, use_changed);
+        if (use_changed) {
+          std::size_t clean1 = 0;
+          for (auto c : f.bs.changed) clean1 += c == 0;
+          CHECK(clean1 < clean);  // the first pass marked the groups it changed
+          CHECK(clean1 > 0);
+        }
+        f.run(k, true, use_runs, use_changed);
+        CHECK(same_bits(f.p, ref.p));
+        CHECK(same_bits(f.fx, ref.fx));
+        CHECK(same_bits(f.fy, ref.fy));
+        CHECK(same_bits(f.tq, ref.tq));
+        CHECK(same_bits(f.bs.r0x, ref.bs.r0x));
+        CHECK(same_bits(f.bs.r0y, ref.bs.r0y));
+        CHECK(same_bits(f.bs.w, ref.bs.w));
+        CHECK(same_bits(f.slipped, ref.slipped));
+        CHECK(same_bits(f.broken, ref.broken));
+        CHECK(same_bits(f.jx, ref.jx));
+        CHECK(same_bits(f.jt, ref.jt));
+      }
+    }
 }
 
 TEMPLATE_TEST_CASE("failure kernels: both ends of a bond decide alike and keep r0_ji = -r0_ij",

@@ -143,8 +143,10 @@ TEMPLATE_TEST_CASE("Morton order: keys non-decreasing along the index", "[model]
   CHECK(morton_key(0, 0xffffffffu) == 0xaaaaaaaaaaaaaaaaull);
   for (double cell : {0.0, 4.0}) {
     lattice_spec s = irregular_spec(2.1);
+    s.order = particle_order::morton;
     s.cell_over_D = cell;
     model<Real> m = build_lattice<Real>(s);
+    CHECK(m.order == particle_order::morton);
     const double c = (cell > 0 ? cell : s.re_over_D) * s.D;
     double xmin = 1e300, ymin = 1e300;
     for (std::size_t i = 0; i < m.n; ++i) {

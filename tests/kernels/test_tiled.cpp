@@ -77,6 +77,53 @@ TEMPLATE_TEST_CASE("tiled and untiled storage give bitwise the same state by id"
     }
 }
 
+TEMPLATE_TEST_CASE("row and Morton order give bitwise the same state by id; the runs are used",
+                   "[tiled][order][runs]", float, double) {
+  using Real = TestType;
+  for (double q : {2.1, 3.1})
+    for (isa k : available_isas()) {
+      lattice_spec s = wave_slope_spec(16, q);
+      s.tile_w = s.tile_h = 0;
+      s.order = particle_order::morton;
+      model<Real> a = build_lattice<Real>(s);
+      REQUIRE(a.order == particle_order::morton);
+      s.order = particle_order::rows;
+      model<Real> b = build_lattice<Real>(s);
+      REQUIRE(b.order == particle_order::rows);
+      REQUIRE(b.n == a.n);
+      // rows: y rounded to the lattice row, then x, non-decreasing along the index
+      double ymin = 1e300;
+      for (std::size_t i = 0; i < b.n; ++i) ymin = std::min(ymin, b.y0[i]);
+      for (std::size_t i = 1; i < b.n; ++i) {
+        const long long r0 = std::llround((b.y0[i - 1] - ymin) / b.D), r1 = std::llround((b.y0[i] - ymin) / b.D);
+        REQUIRE((r0 < r1 || (r0 == r1 && b.x0[i - 1] < b.x0[i])));
+      }
+      std::size_t ra = 0, rb = 0;
+      for (auto r : a.runs) ra += r >= 0;
+      for (auto r : b.runs) rb += r >= 0;
+      INFO("re " << q << " isa " << isa_name(k) << ": runs " << 100.0 * double(ra) / double(a.runs.size())
+                 << " % (Morton), " << 100.0 * double(rb) / double(b.runs.size()) << " % (rows)");
+      CHECK(2 * rb > b.runs.size());
+      CHECK(rb > 2 * ra);
+      randomise(a, 11);
+      randomise(b, 11);
+      const dt_estimate est = estimate_stable_dt(a);
+      serial_executor ex;
+      elastic_solver<Real> sa(a, 0.5 * est.dt_limit, est, ex, {k, 16, true});
+      elastic_solver<Real> sb(b, 0.5 * est.dt_limit, est, ex, {k, 16, true});
+      sa.step(200);
+      sb.step(200);
+      CHECK(state_hash(a) == state_hash(b));
+      // and without the run table (every neighbour gathered): the same bits
+      model<Real> c = build_lattice<Real>(s);
+      c.runs.clear();
+      randomise(c, 11);
+      elastic_solver<Real> sc(c, 0.5 * est.dt_limit, est, ex, {k, 16, true});
+      sc.step(200);
+      CHECK(state_hash(c) == state_hash(b));
+    }
+}
+
 TEST_CASE("tile sizes are validated", "[tiled]") {
   lattice_spec s = wave_slope_spec(16, 2.1);
   s.tile_w = 10;  // not a multiple of the 16-lane padding
