@@ -125,12 +125,15 @@ const model<Real>& scene_model() {
 // general layout (per-slot r0 arrays), lattice layout (the default of
 // wave_slope_spec), tiled storage with holes (tile_w x tile_h sites).
 // Each in the blocked neighbour table (the default, lattice_spec::block =
-// max_lanes) and, with the suffix _slotmajor, slot-major (block = 0).
+// max_lanes) and, with the suffix _slotmajor, slot-major (block = 0). The
+// untiled ones in row order (the default, lattice_spec::order) and, with the
+// suffix _morton, in the Morton order of cells of re.
 struct storage_variant {
   const char* name;
   bool lattice;
   int tile_w, tile_h;
   std::size_t block = max_lanes;
+  particle_order order = particle_order::rows;
 };
 const storage_variant storage_variants[] = {
     {"general", false, 0, 0},     {"lattice", true, 0, 0},       {"tiled16x8", true, 16, 8},
@@ -138,6 +141,8 @@ const storage_variant storage_variants[] = {
     {"tiled64x4", true, 64, 4},   {"tiled128x8", true, 128, 8},
     {"general_slotmajor", false, 0, 0, 0}, {"lattice_slotmajor", true, 0, 0, 0},
     {"tiled64x16_slotmajor", true, 64, 16, 0},
+    {"general_morton", false, 0, 0, max_lanes, particle_order::morton},
+    {"lattice_morton", true, 0, 0, max_lanes, particle_order::morton},
 };
 template <class Real>
 model<Real> storage_model(const storage_variant& v) {
@@ -146,6 +151,7 @@ model<Real> storage_model(const storage_variant& v) {
   s.tile_w = v.tile_w;
   s.tile_h = v.tile_h;
   s.block = v.block;
+  s.order = v.order;
   model<Real> m = build_lattice<Real>(s);
   perturb(m);
   return m;

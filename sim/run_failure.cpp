@@ -55,7 +55,8 @@ scene_body<Real> build_scene_body(const scene& sc) {
         ls.material.push_back(tm);
       }
   }
-  out.m = build_from_points<Real>(ls.points, ls.material, mats, s.D, s.re_over_D, 0, 0, 0, true);
+  out.m = build_from_points<Real>(ls.points, ls.material, mats, s.D, s.re_over_D, 0, 0, 0, true,
+                                 s.order);
   // identities are the points' order: the table's are >= body_particles
   for (std::size_t i = 0; i < out.m.n; ++i)
     if (!out.m.is_hole(i) && std::size_t(out.m.id[i]) >= out.body_particles) {

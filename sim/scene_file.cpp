@@ -337,7 +337,12 @@ polygon read_polygon(const table_in& t, std::string_view k) {
     p.vertices.push_back(read_point(c, *a->get(i), elem(t.key(k), i)));
   const std::size_t n = p.vertices.size();
   auto at = [&](std::size_t i) -> std::string {
-    return "(" + num(p.vertices[i].x) + ", " + num(p.vertices[i].y) + ")";
+    std::string v = "(";  // (appended piecewise: "(" + std::string trips g++ 12's -Wrestrict)
+    v += num(p.vertices[i].x);
+    v += ", ";
+    v += num(p.vertices[i].y);
+    v += ")";
+    return v;
   };
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t j = (i + 1) % n;
@@ -751,7 +756,7 @@ scene read_scene(const ctx& c, const toml::table& doc) {
 
   // lattice
   const table_in lat(c, root.table("lattice", "a [lattice] table"), "lattice", "[lattice]",
-                     {"D", "re_over_D", "precision", "offset_m"});
+                     {"D", "re_over_D", "precision", "offset_m", "order"});
   s.D = lat.number("D", "a lattice spacing (number, m)");
   if (!(s.D > 0)) lat.bad("D", "a lattice spacing D > 0 m", num(s.D));
   if (const toml::node* on = lat.find("offset_m")) {
@@ -773,6 +778,10 @@ scene read_scene(const ctx& c, const toml::table& doc) {
   if (sc.precision != "double" && sc.precision != "float")
     lat.bad("precision", "\"double\" or \"float\"",
             in_quotes(sc.precision) + suggestion(sc.precision, {"double", "float"}));
+  const std::string order = lat.opt_string("order", "\"rows\" or \"morton\"").value_or("rows");
+  if (order != "rows" && order != "morton")
+    lat.bad("order", "\"rows\" or \"morton\"", in_quotes(order) + suggestion(order, {"rows", "morton"}));
+  s.order = order == "rows" ? particle_order::rows : particle_order::morton;
 
   // materials (before the geometry, which names them)
   material_names mats;

@@ -13,8 +13,6 @@ lattice_spec wave_slope_spec(double D, double re_over_D) {
                  material::from_engineering("rock", 26, 11000, 0.35)};
   s.default_material = 0;  // y >= 100
   s.regions = {{polygon::rectangle(-1, -1, 1601, 100), 1}, {polygon::rectangle(-1, -1, 1601, 40), 2}};
-  s.tile_w = default_tile_w;
-  s.tile_h = default_tile_h;
   return s;
 }
 

@@ -122,8 +122,9 @@ TEMPLATE_TEST_CASE("lattice generation: counts, slots, materials, bonds", "[mode
     CHECK(count[1] == 800u * 30u);
     CHECK(count[0] == m.n - count[1] - count[2]);
     if constexpr (sizeof(Real) == 4) {
-      const model<Real> m3 = build_lattice<Real>(wave_slope_spec(2, 3.1));  // tiled (default)
-      CHECK(m3.tiled);
+      const model<Real> m3 = build_lattice<Real>(wave_slope_spec(2, 3.1));  // row order (default)
+      CHECK(!m3.tiled);
+      CHECK(m3.order == particle_order::rows);
       CHECK(m3.particles() == 67540);
       CHECK(m3.slots == 28);
       CHECK(m3.n0 == lattice_n0(3.1));
