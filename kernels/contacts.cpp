@@ -3,6 +3,7 @@
 #include "mpsquake/contacts.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -199,13 +200,33 @@ void contact_pass(const contact_view<Real>& cv, const contact_candidates& cand,
       ++cnt;
       ++formed;
     };
-    // 1. formation: broken (or never-bonded wall) slots, then the Verlet pairs
-    if (g.open[i] > 0)
-      for (int k = 0; k < nv.slots; ++k) {
-        const std::size_t off = nv.at(k, i);
-        const std::size_t j = std::size_t(nv.j[off]);
-        if (j != i && g.bond_w[off] == Real(0)) try_form(j);
+    // 1. formation: broken (or never-bonded wall) slots, then the Verlet pairs.
+    // The broken slots closer than the contact distance are found first
+    // without branches (most broken bonds are apart, and the test of each is
+    // a coin toss for the branch predictor): rr exactly as contact_kinematics
+    // computes it, so try_form decides alike.
+    if (g.open[i] > 0) {
+      const std::size_t base = nv.slot_base(i), step = nv.slot_step();
+      const double xi = g.x0[i], yi = g.y0[i];
+      const Real uxi = s.ux[i], uyi = s.uy[i];
+      for (int k0 = 0; k0 < nv.slots; k0 += 64) {  // 64 slots per mask
+        const int k1 = std::min(nv.slots, k0 + 64);
+        std::uint64_t close = 0;
+        for (int k = k0; k < k1; ++k) {
+          const std::size_t off = base + std::size_t(k) * step;
+          const std::size_t j = std::size_t(nv.j[off]);
+          const Real rx = Real(g.x0[j] - xi) + (s.ux[j] - uxi);
+          const Real ry = Real(g.y0[j] - yi) + (s.uy[j] - uyi);
+          const bool c = (j != i) & (g.bond_w[off] == Real(0)) & (rx * rx + ry * ry < d2);
+          close |= std::uint64_t(c) << (k - k0);
+        }
+        while (close) {
+          const int k = k0 + std::countr_zero(close);
+          close &= close - 1;
+          try_form(std::size_t(nv.j[base + std::size_t(k) * step]));
+        }
       }
+    }
     if (have_cand)
       for (std::int32_t q = cand.start[i]; q < cand.start[i + 1]; ++q)
         try_form(std::size_t(cand.j[std::size_t(q)]));
