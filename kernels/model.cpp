@@ -1,4 +1,4 @@
-// kernels/model.cpp: lattice generation, bonds within re, Morton order.
+// kernels/model.cpp: lattice generation, bonds within re, row and Morton order.
 #include "mpsquake/model.hpp"
 
 #include <algorithm>
@@ -6,6 +6,7 @@
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 #include <unordered_map>
 
 namespace mpsquake {
@@ -287,31 +288,31 @@ void model<Real>::reorder(std::span<const std::int32_t> perm) {
   compute_runs();
 }
 
+namespace {
+// The permutation that sorts 0 .. n-1 by key(i) (a tuple), ties by index.
+template <class Key>
+std::vector<std::int32_t> sorted_by(std::size_t n, Key key) {
+  using K = decltype(key(std::size_t(0)));
+  std::vector<std::pair<K, std::int32_t>> keys(n);
+  for (std::size_t i = 0; i < n; ++i) keys[i] = {key(i), std::int32_t(i)};
+  std::sort(keys.begin(), keys.end());
+  std::vector<std::int32_t> perm(n);
+  for (std::size_t k = 0; k < n; ++k) perm[k] = keys[k].second;
+  return perm;
+}
+}  // namespace
+
 template <class Real>
 void model<Real>::morton_sort(double cell) {
   order = particle_order::morton;
   if (n == 0) return;
   const double xmin = *std::min_element(x0.begin(), x0.begin() + long(n));
   const double ymin = *std::min_element(y0.begin(), y0.begin() + long(n));
-  struct key_t {
-    std::uint64_t key;
-    double y, x;
-    std::int32_t i;
-  };
-  std::vector<key_t> keys(n);
-  for (std::size_t i = 0; i < n; ++i) {
+  reorder(sorted_by(n, [&](std::size_t i) {
     const auto cx = std::uint32_t(std::floor((x0[i] - xmin) / cell));
     const auto cy = std::uint32_t(std::floor((y0[i] - ymin) / cell));
-    keys[i] = {morton_key(cx, cy), y0[i], x0[i], std::int32_t(i)};
-  }
-  std::sort(keys.begin(), keys.end(), [](const key_t& a, const key_t& b) {
-    if (a.key != b.key) return a.key < b.key;
-    if (a.y != b.y) return a.y < b.y;
-    return a.x < b.x;
-  });
-  std::vector<std::int32_t> perm(n);
-  for (std::size_t k = 0; k < n; ++k) perm[k] = keys[k].i;
-  reorder(perm);
+    return std::tuple{morton_key(cx, cy), y0[i], x0[i]};
+  }));
 }
 
 template <class Real>
@@ -319,21 +320,7 @@ void model<Real>::row_sort() {
   order = particle_order::rows;
   if (n == 0) return;
   const double ymin = *std::min_element(y0.begin(), y0.begin() + long(n));
-  struct key_t {
-    long long row;
-    double x, y;
-    std::int32_t i;
-  };
-  std::vector<key_t> keys(n);
-  for (std::size_t i = 0; i < n; ++i) keys[i] = {std::llround((y0[i] - ymin) / D), x0[i], y0[i], std::int32_t(i)};
-  std::sort(keys.begin(), keys.end(), [](const key_t& a, const key_t& b) {
-    if (a.row != b.row) return a.row < b.row;
-    if (a.x != b.x) return a.x < b.x;
-    return a.y < b.y;
-  });
-  std::vector<std::int32_t> perm(n);
-  for (std::size_t k = 0; k < n; ++k) perm[k] = keys[k].i;
-  reorder(perm);
+  reorder(sorted_by(n, [&](std::size_t i) { return std::tuple{std::llround((y0[i] - ymin) / D), x0[i], y0[i]}; }));
 }
 
 // ------------------------------------------------------------- building

@@ -72,6 +72,23 @@ model<Real> strained_body(unsigned seed, double du) {
   return m;
 }
 
+// Every output of two runs of the kernels, bitwise.
+template <class Real>
+void check_same_bits(const fixture<Real>& f, const fixture<Real>& ref) {
+  CHECK(same_bits(f.p, ref.p));
+  CHECK(same_bits(f.fx, ref.fx));
+  CHECK(same_bits(f.fy, ref.fy));
+  CHECK(same_bits(f.tq, ref.tq));
+  CHECK(same_bits(f.bs.r0x, ref.bs.r0x));
+  CHECK(same_bits(f.bs.r0y, ref.bs.r0y));
+  CHECK(same_bits(f.bs.w, ref.bs.w));
+  CHECK(same_bits(f.slipped, ref.slipped));
+  CHECK(same_bits(f.broken, ref.broken));
+  CHECK(same_bits(f.jx, ref.jx));
+  CHECK(same_bits(f.jy, ref.jy));
+  CHECK(same_bits(f.jt, ref.jt));
+}
+
 // Two particles D apart along x (one bond), material mu, lambda.
 template <class Real>
 model<Real> pair_body(double D = 1.0) {
@@ -130,17 +147,7 @@ TEMPLATE_TEST_CASE("failure kernels: every SIMD set equals the scalar twin bitwi
     fixture<Real> f(strained_body<Real>(7, 0.04));
     f.set_strength(2.0e6, 30);
     f.run(k);
-    CHECK(same_bits(f.p, ref.p));
-    CHECK(same_bits(f.fx, ref.fx));
-    CHECK(same_bits(f.fy, ref.fy));
-    CHECK(same_bits(f.tq, ref.tq));
-    CHECK(same_bits(f.bs.r0x, ref.bs.r0x));
-    CHECK(same_bits(f.bs.r0y, ref.bs.r0y));
-    CHECK(same_bits(f.bs.w, ref.bs.w));
-    CHECK(same_bits(f.slipped, ref.slipped));
-    CHECK(same_bits(f.broken, ref.broken));
-    CHECK(same_bits(f.jx, ref.jx));
-    CHECK(same_bits(f.jt, ref.jt));
+    check_same_bits(f, ref);
   }
 }
 
@@ -193,17 +200,7 @@ TEMPLATE_TEST_CASE("failure kernels: contiguous runs and as-built bonds load wha
           CHECK(clean1 > 0);
         }
         f.run(k, true, use_runs, use_changed);
-        CHECK(same_bits(f.p, ref.p));
-        CHECK(same_bits(f.fx, ref.fx));
-        CHECK(same_bits(f.fy, ref.fy));
-        CHECK(same_bits(f.tq, ref.tq));
-        CHECK(same_bits(f.bs.r0x, ref.bs.r0x));
-        CHECK(same_bits(f.bs.r0y, ref.bs.r0y));
-        CHECK(same_bits(f.bs.w, ref.bs.w));
-        CHECK(same_bits(f.slipped, ref.slipped));
-        CHECK(same_bits(f.broken, ref.broken));
-        CHECK(same_bits(f.jx, ref.jx));
-        CHECK(same_bits(f.jt, ref.jt));
+        check_same_bits(f, ref);
       }
     }
 }

@@ -26,6 +26,13 @@ void randomise(model<Real>& m, unsigned seed) {
     m.om[i] = Real(1e-2 * U(g));
   }
 }
+// 200 undamped steps at half the stable step `est` (the same for every storage)
+template <class Real>
+void step_200(model<Real>& m, isa k, const dt_estimate& est) {
+  serial_executor ex;
+  elastic_solver<Real> sol(m, 0.5 * est.dt_limit, est, ex, {k, 16, true});
+  sol.step(200);
+}
 }  // namespace
 
 TEMPLATE_TEST_CASE("tiled and untiled storage give bitwise the same state by id", "[tiled]",
@@ -51,11 +58,8 @@ TEMPLATE_TEST_CASE("tiled and untiled storage give bitwise the same state by id"
       randomise(a, 7);
       randomise(b, 7);
       const dt_estimate est = estimate_stable_dt(a);
-      serial_executor ex;
-      elastic_solver<Real> sa(a, 0.5 * est.dt_limit, est, ex, {k, 16, true});
-      elastic_solver<Real> sb(b, 0.5 * est.dt_limit, est, ex, {k, 16, true});
-      sa.step(200);
-      sb.step(200);
+      step_200(a, k, est);
+      step_200(b, k, est);
       CHECK(state_hash(a) == state_hash(b));
       std::size_t same = 0;
       for (std::size_t id = 0; id < a.n; ++id) {
@@ -108,18 +112,14 @@ TEMPLATE_TEST_CASE("row and Morton order give bitwise the same state by id; the 
       randomise(a, 11);
       randomise(b, 11);
       const dt_estimate est = estimate_stable_dt(a);
-      serial_executor ex;
-      elastic_solver<Real> sa(a, 0.5 * est.dt_limit, est, ex, {k, 16, true});
-      elastic_solver<Real> sb(b, 0.5 * est.dt_limit, est, ex, {k, 16, true});
-      sa.step(200);
-      sb.step(200);
+      step_200(a, k, est);
+      step_200(b, k, est);
       CHECK(state_hash(a) == state_hash(b));
       // and without the run table (every neighbour gathered): the same bits
       model<Real> c = build_lattice<Real>(s);
       c.runs.clear();
       randomise(c, 11);
-      elastic_solver<Real> sc(c, 0.5 * est.dt_limit, est, ex, {k, 16, true});
-      sc.step(200);
+      step_200(c, k, est);
       CHECK(state_hash(c) == state_hash(b));
     }
 }
