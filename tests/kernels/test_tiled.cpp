@@ -33,6 +33,17 @@ void step_200(model<Real>& m, isa k, const dt_estimate& est) {
   elastic_solver<Real> sol(m, 0.5 * est.dt_limit, est, ex, {k, 16, true});
   sol.step(200);
 }
+// the same random state (by identity) in a and b, then 200 steps each at the
+// step of a's estimate (returned)
+template <class Real>
+dt_estimate randomise_and_step(model<Real>& a, model<Real>& b, unsigned seed, isa k) {
+  randomise(a, seed);
+  randomise(b, seed);
+  const dt_estimate est = estimate_stable_dt(a);
+  step_200(a, k, est);
+  step_200(b, k, est);
+  return est;
+}
 }  // namespace
 
 TEMPLATE_TEST_CASE("tiled and untiled storage give bitwise the same state by id", "[tiled]",
@@ -55,11 +66,7 @@ TEMPLATE_TEST_CASE("tiled and untiled storage give bitwise the same state by id"
       INFO("re " << q << " isa " << isa_name(k) << ": " << b.holes << " holes, "
                  << 100.0 * double(runs) / double(b.runs.size()) << " % contiguous runs");
       CHECK(runs > 0);
-      randomise(a, 7);
-      randomise(b, 7);
-      const dt_estimate est = estimate_stable_dt(a);
-      step_200(a, k, est);
-      step_200(b, k, est);
+      const dt_estimate est = randomise_and_step(a, b, 7, k);
       CHECK(state_hash(a) == state_hash(b));
       std::size_t same = 0;
       for (std::size_t id = 0; id < a.n; ++id) {
@@ -109,11 +116,7 @@ TEMPLATE_TEST_CASE("row and Morton order give bitwise the same state by id; the 
                  << " % (Morton), " << 100.0 * double(rb) / double(b.runs.size()) << " % (rows)");
       CHECK(2 * rb > b.runs.size());
       CHECK(rb > 2 * ra);
-      randomise(a, 11);
-      randomise(b, 11);
-      const dt_estimate est = estimate_stable_dt(a);
-      step_200(a, k, est);
-      step_200(b, k, est);
+      const dt_estimate est = randomise_and_step(a, b, 11, k);
       CHECK(state_hash(a) == state_hash(b));
       // and without the run table (every neighbour gathered): the same bits
       model<Real> c = build_lattice<Real>(s);
