@@ -147,16 +147,25 @@ struct failure_body {
         const auto intact = b.w > zero;
         const auto brk = P::land(intact, sig_n < P::neg(cij));
         const auto slip = P::land(P::land(intact, P::lnot(brk)), tau > tmax);
-        // the exact return onto the cap: r0 += (1 - tmax/tau) R^T u^s
-        const B scale = P::select(slip, tmax / P::select(slip, tau, one), one);
-        const B kk = one - scale;
-        const B cs = one - b.h;  // cos(theta_ij)
-        const B r0x = P::select(slip, b.r0x + kk * (cs * usx + b.sn * usy), b.r0x);
-        const B r0y = P::select(slip, b.r0y + kk * (cs * usy - b.sn * usx), b.r0y);
+        // the exact return onto the cap: r0 += (1 - tmax/tau) R^T u^s; computed
+        // only when a lane slips (else every select below keeps its second
+        // operand: the same values)
+        const bool any_slip = P::any(slip);
+        B r0x = b.r0x, r0y = b.r0y, ex = b.ex, ey = b.ey;
+        if (any_slip) {
+          const B scale = P::select(slip, tmax / P::select(slip, tau, one), one);
+          const B kk = one - scale;
+          const B cs = one - b.h;  // cos(theta_ij)
+          r0x = P::select(slip, b.r0x + kk * (cs * usx + b.sn * usy), b.r0x);
+          r0y = P::select(slip, b.r0y + kk * (cs * usy - b.sn * usx), b.r0y);
+          ex = P::select(slip, c * nx + scale * usx, b.ex);
+          ey = P::select(slip, c * ny + scale * usy, b.ey);
+        }
         const B w = P::select(brk, zero, b.w);
         // stored only where a lane slipped or broke: a quiet step writes no
         // bond state (the same values: an unchanged lane keeps its bits)
-        if (P::any(P::lor(slip, brk))) {
+        const bool any_brk = P::any(brk);
+        if (any_slip || any_brk) {
           P::store(bs.r0x + off, r0x);
           P::store(bs.r0y + off, r0y);
           P::store(bs.w + off, w);
@@ -165,8 +174,6 @@ struct failure_body {
         nslip = nslip + P::select(slip, one, zero);
         nbrk = nbrk + P::select(brk, one, zero);
         // the force of the updated bond (operation order of force_pass)
-        const B ex = P::select(slip, c * nx + scale * usx, b.ex);
-        const B ey = P::select(slip, c * ny + scale * usy, b.ey);
         const B kn = ((kn0 * mub) * w) * (b.inv_r0 * b.inv_r0);
         const B kp = ((kpf * w) * (pi + pj)) / b.rr;
         const B gx = kn * ex - kp * b.rx;
@@ -178,13 +185,19 @@ struct failure_body {
         if constexpr (Jump) {
           // a break: the force the bond had before it broke (0 elsewhere; a
           // slip needs no correction: the return keeps the force continuous,
-          // on the cap, and the damping then sees its tangent change)
-          const B kn_o = ((kn0 * mub) * b.w) * (b.inv_r0 * b.inv_r0);
-          const B kp_o = ((kpf * b.w) * (pi + pj)) / b.rr;
-          const auto changed = brk;
-          jx = jx + P::select(changed, (kn_o * b.ex - kp_o * b.rx) - gx, zero);
-          jy = jy + P::select(changed, (kn_o * b.ey - kp_o * b.ry) - gy, zero);
-          jt = jt + P::select(changed, (half * kn_o) * (b.rx * b.ey - b.ry * b.ex) - gt, zero);
+          // on the cap, and the damping then sees its tangent change).
+          // Without a break in the batch every lane adds the select's zero.
+          if (any_brk) {
+            const B kn_o = ((kn0 * mub) * b.w) * (b.inv_r0 * b.inv_r0);
+            const B kp_o = ((kpf * b.w) * (pi + pj)) / b.rr;
+            jx = jx + P::select(brk, (kn_o * b.ex - kp_o * b.rx) - gx, zero);
+            jy = jy + P::select(brk, (kn_o * b.ey - kp_o * b.ry) - gy, zero);
+            jt = jt + P::select(brk, (half * kn_o) * (b.rx * b.ey - b.ry * b.ex) - gt, zero);
+          } else {
+            jx = jx + zero;
+            jy = jy + zero;
+            jt = jt + zero;
+          }
         }
       }
       if (body.m) {
