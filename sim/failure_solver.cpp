@@ -5,6 +5,7 @@
 #include <tbb/flow_graph.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -192,6 +193,7 @@ void failure_solver<Real>::unbond(const std::function<bool(std::int32_t, std::in
       if (unbonded(m_.id[i], m_.id[j])) {
         bonds_.w[off] = bonds_.w_initial[off] = Real(0);
         ++open_[i];
+        any_open_ = true;
       }
     }
   bonds_.compute_changed(m_);
@@ -524,15 +526,31 @@ void failure_solver<Real>::node_force() {
                   : force_view<Real>{};
   const failure_counts<Real> counts{slipped_.data(), broken_.data()};
   const body_force_view<Real> body = body_;
+  std::atomic<bool> broke{false};
   ex_.parallel_for(m_.stride, opt_.grain, [&](std::size_t b, std::size_t e) {
     failure_force_pass<Real>(ki, v.nv, v.bs, v.st, v.mv, v.sv, v.pc, p, body, counts, jump, v.f, b, e);
-    for (std::size_t i = b; i < e; ++i) open_[i] += std::int32_t(broken_[i]);
+    bool any = false;
+    for (std::size_t i = b; i < e; ++i) {
+      open_[i] += std::int32_t(broken_[i]);
+      any = any || broken_[i] != Real(0);
+    }
+    if (any) broke.store(true, std::memory_order_relaxed);  // once per task
   });
+  if (broke.load()) any_open_ = true;
 }
 
+// With no contact, no open bond slot and no candidate pair anywhere the
+// contact pass has nothing to do (it would only write the zero counts), and
+// is skipped: a quiet stage does not pay for its task.
 template <class Real>
 void failure_solver<Real>::node_contacts() {
   lap_timer t(timings_.contacts);
+  if (!any_open_ && contact_slots_ == 0 && cand_.j.empty()) {
+    if (ccounts_written_) std::fill(ccounts_.begin(), ccounts_.end(), 0);
+    ccounts_written_ = false;
+    return;
+  }
+  ccounts_written_ = true;
   const step_views v = views_now();
   contact_geometry<Real> g;
   g.x0 = m_.x0.data();
@@ -605,6 +623,7 @@ void failure_solver<Real>::node_counts() {
   stats_.contacts_formed += formed2 / 2;
   stats_.contact_overflow += over;
   stats_.contacts = c2 / 2;
+  contact_slots_ = c2;
 }
 
 template <class Real>

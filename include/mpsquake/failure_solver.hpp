@@ -222,6 +222,9 @@ class failure_solver {
   // per particle
   avector<Real> coh_, tanphi_, mass_, slipped_, broken_;
   avector<std::int32_t> real_, fixed_, open_;
+  bool any_open_ = false;         ///< some open_[i] > 0 (a broken or unbonded slot)
+  bool ccounts_written_ = false;  ///< the contact pass has run since ccounts_ was zeroed
+  std::int64_t contact_slots_ = 0;  ///< contact slots in use after the last step (both ends)
   // contacts
   avector<std::int32_t> cj_, ccount_, ccounts_;
   avector<Real> cr0x_, cr0y_, cinv_r0_, cw_;
