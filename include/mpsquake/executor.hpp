@@ -36,6 +36,10 @@ class executor {
   virtual ~executor() = default;
   /// Number of workers that may run chunks at once.
   virtual unsigned concurrency() const noexcept = 0;
+  /// Calls body(begin, end) on chunks covering [0, n): chunks of `grain`
+  /// (the last one shorter). tbb_executor halves the grain for a small n
+  /// while it is a multiple of 32, until every worker has 4 chunks: the
+  /// chunks stay multiples of 16 (the kernels' padding) when grain is one.
   virtual void parallel_for(std::size_t n, std::size_t grain, range_fn body) = 0;
 };
 
