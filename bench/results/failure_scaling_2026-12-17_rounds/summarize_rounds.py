@@ -1,6 +1,7 @@
-import json,glob,statistics as st
+# usage: /usr/bin/python3 summarize_rounds.py [DIR]  (DIR: a folder of rounds_<r>.json; default this one)
+import json,glob,os,sys,statistics as st
 data={}
-files=sorted(glob.glob(__import__('os').path.join(__import__('os').path.dirname(__file__), 'rounds_[0-9]*.json')))
+files=sorted(glob.glob(os.path.join(sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__)), 'rounds_[0-9]*.json')))
 for f in files:
     d=json.load(open(f))
     for b in d['benchmarks']:
