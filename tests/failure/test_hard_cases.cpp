@@ -217,48 +217,53 @@ TEST_CASE("hard case: a run that goes unstable stops with a clear error and read
   fs::remove_all(dir);
 }
 
-TEST_CASE("re-sorting the particles into Morton order changes no bit of the result", "[resort]") {
+TEST_CASE("re-sorting the particles (row or Morton order) changes no bit of the result", "[resort]") {
   // the torn-apart block of the test above, 0.5 s: once never re-sorted,
   // once re-sorted every 200 steps; the states compared particle by particle
-  const lattice_spec s = soil_block(8, 8, 0, 30);
-  auto make = [&] {
-    model<double> m = build_lattice<double>(s);
-    explode(m, 4, 4, 4, 20, 1);
-    return m;
-  };
-  model<double> a = make(), b = make();
-  tbb_executor ex(2);
-  const dt_estimate lim = estimate_stable_dt(a);
-  failure_solver_options never;
-  never.resort_over_D = 0;
-  failure_solver<double> sa(a, 0.5 * lim.dt_limit, lim, ex, never);
-  failure_solver<double> sb(b, 0.5 * lim.dt_limit, lim, ex);
-  sa.set_gravity(0, -9.81);
-  sb.set_gravity(0, -9.81);
-  sa.add_wall(0, -2, 0, 1, 30);
-  sb.add_wall(0, -2, 0, 1, 30);
-  const std::size_t steps = std::size_t(0.5 / sa.dt());
-  for (std::size_t k = 0; k < steps; k += 200) {
-    sa.step(200);
-    sb.step(200);
-    sb.resort_now();
+  for (particle_order order : {particle_order::rows, particle_order::morton}) {
+    INFO((order == particle_order::rows ? "row order" : "Morton order"));
+    lattice_spec s = soil_block(8, 8, 0, 30);
+    s.order = order;
+    auto make = [&] {
+      model<double> m = build_lattice<double>(s);
+      explode(m, 4, 4, 4, 20, 1);
+      return m;
+    };
+    model<double> a = make(), b = make();
+    tbb_executor ex(2);
+    const dt_estimate lim = estimate_stable_dt(a);
+    failure_solver_options never;
+    never.resort_over_D = 0;
+    failure_solver<double> sa(a, 0.5 * lim.dt_limit, lim, ex, never);
+    failure_solver<double> sb(b, 0.5 * lim.dt_limit, lim, ex);
+    sa.set_gravity(0, -9.81);
+    sb.set_gravity(0, -9.81);
+    sa.add_wall(0, -2, 0, 1, 30);
+    sb.add_wall(0, -2, 0, 1, 30);
+    const std::size_t steps = std::size_t(0.5 / sa.dt());
+    for (std::size_t k = 0; k < steps; k += 200) {
+      sa.step(200);
+      sb.step(200);
+      sb.resort_now();
+    }
+    CHECK(sb.stats().resorts >= std::int64_t(steps / 200));
+    CHECK(sa.stats().broken == sb.stats().broken);
+    CHECK(sa.stats().contacts == sb.stats().contacts);
+    CHECK(sa.stats().broken > 100);
+    const auto ta = a.state(), tb = b.state();
+    std::size_t differ = 0;
+    for (std::size_t q = 0; q < a.n; ++q) {
+      const std::size_t i = std::size_t(a.index_of_id[std::size_t(a.id[q])]);
+      const std::size_t j = std::size_t(b.index_of_id[std::size_t(a.id[q])]);
+      if (ta.ux[i] != tb.ux[j] || ta.uy[i] != tb.uy[j] || ta.th[i] != tb.th[j] || a.vx[i] != b.vx[j])
+        ++differ;
+    }
+    std::printf("re-sort (%s): %lld re-sorts, %lld bonds broken, %lld contacts; %zu of %zu particles differ\n",
+                order == particle_order::rows ? "rows" : "Morton", (long long)sb.stats().resorts,
+                (long long)sb.stats().broken, (long long)sb.stats().contacts, differ, a.n);
+    CHECK(differ == 0);
+    CHECK(b.order == order);
   }
-  CHECK(sb.stats().resorts >= std::int64_t(steps / 200));
-  CHECK(sa.stats().broken == sb.stats().broken);
-  CHECK(sa.stats().contacts == sb.stats().contacts);
-  CHECK(sa.stats().broken > 100);
-  const auto ta = a.state(), tb = b.state();
-  std::size_t differ = 0;
-  for (std::size_t q = 0; q < a.n; ++q) {
-    const std::size_t i = std::size_t(a.index_of_id[std::size_t(a.id[q])]);
-    const std::size_t j = std::size_t(b.index_of_id[std::size_t(a.id[q])]);
-    if (ta.ux[i] != tb.ux[j] || ta.uy[i] != tb.uy[j] || ta.th[i] != tb.th[j] || a.vx[i] != b.vx[j])
-      ++differ;
-  }
-  std::printf("re-sort: %lld re-sorts, %lld bonds broken, %lld contacts; %zu of %zu particles differ\n",
-              (long long)sb.stats().resorts, (long long)sb.stats().broken,
-              (long long)sb.stats().contacts, differ, a.n);
-  CHECK(differ == 0);
 }
 
 TEST_CASE("the failure step is bitwise the same for 1, 2 and 4 threads and the serial executor, "
