@@ -59,11 +59,11 @@ struct failure_solver_options {
   double contact_distance_over_D = 1.0; ///< contacts form closer than this
   int contact_capacity = 8;             ///< contact slots per particle
   std::size_t check_interval = 64;      ///< steps between checks of a finite, bounded state
-  /// At a Verlet build, re-sort the particles into the Morton order of their
-  /// current cells when some particle has moved more than this (in D) since
-  /// the last sort, so that memory stays local as the body deforms (0:
-  /// never). Invisible in the results: every particle keeps its slots in
-  /// their order, so the sums are the same bits.
+  /// At a Verlet build, re-sort the particles (in the model's order of
+  /// their current positions: rows, or Morton cells) when some particle has
+  /// moved more than this (in D) since the last sort, so that memory stays
+  /// local as the body deforms (0: never). Invisible in the results: every
+  /// particle keeps its slots in their order, so the sums are the same bits.
   double resort_over_D = 4.0;
   double max_speed = 0;                 ///< m/s; 0: 100 x the largest Vp
   /// Layout of the solver's bond tables (bond_state, neighbour_view::block):
@@ -83,7 +83,7 @@ struct failure_stats {
   std::int64_t contact_overflow = 0;///< contact sides not stored for lack of slots, so far
   std::int64_t candidate_builds = 0;///< Verlet list builds
   std::int64_t candidate_pairs = 0; ///< pairs in the current list
-  std::int64_t resorts = 0;         ///< Morton re-sorts of the particles
+  std::int64_t resorts = 0;         ///< re-sorts of the particles
   std::int64_t wall_contacts = 0;   ///< particles touching a wall now
   std::int64_t wall_slipping = 0;   ///< of which sliding along it in the last step
 };

@@ -1,7 +1,7 @@
 // mpsquake/kernels.hpp: the elastic kernel entry points.
 //
 // One step of the elastic MPS solid is two passes over the particles, each a
-// loop over particle batches (lanes = consecutive particles of the Morton
+// loop over particle batches (lanes = consecutive particles in the model's
 // order) and, inside, over the neighbour slots:
 //
 //   pressure_pass:          p_i = -lambda_i (d/n0) sum_j w_ij c_ij / |r0_ij|       (Eq. 13)

@@ -2,8 +2,9 @@
 // generation on a square lattice.
 //
 // Storage is a structure of arrays, every array `stride` long (the particle
-// count padded to max_lanes) and 64-byte aligned. Particles are kept in the
-// Morton order of their cells; `id` is a stable identity that survives
+// count padded to max_lanes) and 64-byte aligned. Particles are kept in row
+// order (or the Morton order of their cells: particle_order); `id` is a
+// stable identity that survives
 // re-sorting (index_of_id is its reverse map), and the neighbour table is
 // permuted with the particles, so bonds and their state follow.
 //
