@@ -415,7 +415,10 @@ benchmark::internal::Benchmark* common(benchmark::internal::Benchmark* b) {
 void register_all(bool centrifuge_scene) {
   for (const block_size& b : block_sizes)
     for (unsigned t : {1u, 2u}) {
-      const std::string tail = "/" + std::to_string(b.n()) + "/" + std::to_string(t);
+      std::string tail = "/";  // (appended piecewise: "/" + std::string trips g++ 12's -Wrestrict)
+      tail += std::to_string(b.n());
+      tail += "/";
+      tail += std::to_string(t);
       const auto rows = particle_order::rows, morton = particle_order::morton;
       common(benchmark::RegisterBenchmark(("BM_StepScaling/elastic" + tail).c_str(), BM_Elastic, b, false, t, rows));
       common(benchmark::RegisterBenchmark(("BM_StepScaling/elastic_lattice" + tail).c_str(), BM_Elastic, b, true, t, rows));
