@@ -96,7 +96,7 @@ void add_snapshot_k(result_writer& w, std::size_t k) {
   std::vector<double> v[9];
   for (std::size_t j = 0; j < 9; ++j)
     for (std::size_t i = 0; i < n_particles; ++i) v[j].push_back(field_value(j, k, i));
-  snapshot_fields f{v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8]};
+  snapshot_fields f{v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], {}, false};
   w.add_snapshot(0.05 * double(k), f);
 }
 
@@ -755,7 +755,7 @@ TEST_CASE("result_writer: bad arguments and I/O failures", "[output]") {
     const std::vector<double> five(5, 0.0), six(6, 0.0);
     CHECK_THROWS_AS(w.add_sample(0, five, six, six), std::invalid_argument);
     const std::vector<double> few(10, 0.0), all(n_particles, 0.0);
-    snapshot_fields sf{all, all, all, all, all, all, all, few, all};
+    snapshot_fields sf{all, all, all, all, all, all, all, few, all, {}, false};
     CHECK_THROWS_WITH(w.add_snapshot(0, sf), Catch::Contains("syy"));
   }
 }
