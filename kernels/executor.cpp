@@ -38,8 +38,8 @@ unsigned tbb_executor::concurrency() const noexcept { return impl_->threads; }
 void tbb_executor::parallel_for(std::size_t n, std::size_t grain, range_fn body) {
   grain = std::max<std::size_t>(grain, 1);
   // a small range in too few chunks leaves a worker idle (5 chunks on 2
-  // workers: 3 against 2): halve the chunk, keeping it a multiple of half
-  // the given grain's alignment, until there are 4 per worker
+  // workers: 3 against 2): halve the chunk while it stays a multiple of 16
+  // (grain % 32 == 0), until there are 4 per worker
   while (grain % 32 == 0 && (n + grain - 1) / grain < 4 * std::size_t(impl_->threads)) grain /= 2;
   const std::size_t chunks = (n + grain - 1) / grain;
   auto run = [&] {

@@ -74,6 +74,7 @@ void bond_state<Real>::compute_changed(const model<Real>& m) {
   changed.assign(G * K, 1);
   if (m.tiled) return;  // holes: w depends on the neighbour's presence, always loaded
   const Real re = Real(m.re);
+  auto eq = [](Real a, Real b) { return std::memcmp(&a, &b, sizeof(Real)) == 0; };  // bitwise
   for (std::size_t g = 0; g < G; ++g)
     for (std::size_t k = 0; k < K; ++k) {
       if (runs[g * K + k] < 0) continue;
@@ -86,7 +87,6 @@ void bond_state<Real>::compute_changed(const model<Real>& m) {
         const Real sy = lat_sepy.empty() ? sepy[off] : lat_sepy[k];
         const Real w0 = re * inv - Real(1);
         const Real wg = w0 > Real(0) ? w0 : Real(0);
-        auto eq = [](Real a, Real b) { return std::memcmp(&a, &b, sizeof(Real)) == 0; };  // bitwise
         same = eq(r0x[off], sx) && eq(r0y[off], sy) && eq(w[off], wg);
       }
       changed[g * K + k] = same ? 0 : 1;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
@@ -302,17 +303,28 @@ std::vector<std::int32_t> sorted_by(std::size_t n, Key key) {
 }
 }  // namespace
 
+std::vector<std::int32_t> row_permutation(std::span<const double> x, std::span<const double> y,
+                                          double D, double y_ref) {
+  return sorted_by(x.size(), [&](std::size_t i) { return std::tuple{std::llround((y[i] - y_ref) / D), x[i], y[i]}; });
+}
+
+std::vector<std::int32_t> morton_permutation(std::span<const double> x, std::span<const double> y,
+                                             double cell) {
+  if (x.empty()) return {};
+  const double xmin = *std::min_element(x.begin(), x.end());
+  const double ymin = *std::min_element(y.begin(), y.end());
+  const double cmax = double(std::numeric_limits<std::uint32_t>::max() - 2);
+  auto c = [&](double v, double v0) { return std::uint32_t(std::min(std::floor((v - v0) / cell), cmax)); };
+  return sorted_by(x.size(), [&](std::size_t i) {
+    return std::tuple{morton_key(c(x[i], xmin), c(y[i], ymin)), y[i], x[i]};
+  });
+}
+
 template <class Real>
 void model<Real>::morton_sort(double cell) {
   order = particle_order::morton;
   if (n == 0) return;
-  const double xmin = *std::min_element(x0.begin(), x0.begin() + long(n));
-  const double ymin = *std::min_element(y0.begin(), y0.begin() + long(n));
-  reorder(sorted_by(n, [&](std::size_t i) {
-    const auto cx = std::uint32_t(std::floor((x0[i] - xmin) / cell));
-    const auto cy = std::uint32_t(std::floor((y0[i] - ymin) / cell));
-    return std::tuple{morton_key(cx, cy), y0[i], x0[i]};
-  }));
+  reorder(morton_permutation({x0.data(), n}, {y0.data(), n}, cell));
 }
 
 template <class Real>
@@ -320,7 +332,7 @@ void model<Real>::row_sort() {
   order = particle_order::rows;
   if (n == 0) return;
   const double ymin = *std::min_element(y0.begin(), y0.begin() + long(n));
-  reorder(sorted_by(n, [&](std::size_t i) { return std::tuple{std::llround((y0[i] - ymin) / D), x0[i], y0[i]}; }));
+  reorder(row_permutation({x0.data(), n}, {y0.data(), n}, D, ymin));
 }
 
 // ------------------------------------------------------------- building

@@ -351,47 +351,26 @@ void permute_bond_slots(V& a, std::span<const std::int32_t> perm, std::size_t n,
 
 // The model's order (model::order) of the current positions, ties by the old
 // index, so the order is a function of the state alone:
-//   rows    key (round((y - y_ref) / D), x) with y_ref the lowest reference
-//           position: while every particle is within D/2 of its lattice row
-//           the order does not change (and the run table with it);
-//   morton  the Morton order of the current cells (cell size D, over the
+//   rows    row_permutation with y_ref the lowest reference position: while
+//           every particle is within D/2 of its lattice row the order does not
+//           change (and the run table with it);
+//   morton  morton_permutation of the current cells (cell size D, over the
 //           current bounding box).
 template <class Real>
 void failure_solver<Real>::resort() {
   const std::size_t n = m_.n, S = m_.stride;
+  if (n == 0) return;
   const auto sv = m_.state();
-  double xmin = std::numeric_limits<double>::infinity(), ymin = xmin, y0min = xmin;
+  std::vector<double> x(n), y(n);
   for (std::size_t i = 0; i < n; ++i) {
-    xmin = std::min(xmin, m_.x0[i] + double(sv.ux[i]));
-    ymin = std::min(ymin, m_.y0[i] + double(sv.uy[i]));
-    y0min = std::min(y0min, m_.y0[i]);
+    x[i] = m_.x0[i] + double(sv.ux[i]);
+    y[i] = m_.y0[i] + double(sv.uy[i]);
   }
-  struct key_t {
-    std::uint64_t key;
-    double x;
-    std::int32_t i;
-  };
-  std::vector<key_t> keys(n);
-  const double cmax = double(std::numeric_limits<std::uint32_t>::max() - 2);
-  const bool rows = m_.order == particle_order::rows;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double x = m_.x0[i] + double(sv.ux[i]), y = m_.y0[i] + double(sv.uy[i]);
-    if (rows) {
-      // rows below y_ref (a particle fallen below the base) come first
-      const double r = std::round((y - y0min) / m_.D) + 0.5 * cmax;
-      keys[i] = {std::uint64_t(std::clamp(r, 0.0, 2 * cmax)), x, std::int32_t(i)};
-    } else {
-      const double cx = std::floor((x - xmin) / m_.D);
-      const double cy = std::floor((y - ymin) / m_.D);
-      keys[i] = {morton_key(std::uint32_t(std::min(cx, cmax)), std::uint32_t(std::min(cy, cmax))),
-                 0.0, std::int32_t(i)};
-    }
-  }
-  std::stable_sort(keys.begin(), keys.end(), [](const key_t& a, const key_t& b) {
-    return a.key != b.key ? a.key < b.key : a.x < b.x;
-  });
-  std::vector<std::int32_t> perm(n), inv(S);
-  for (std::size_t k = 0; k < n; ++k) perm[k] = keys[k].i;
+  const std::vector<std::int32_t> perm =
+      m_.order == particle_order::rows
+          ? row_permutation(x, y, m_.D, *std::min_element(m_.y0.begin(), m_.y0.begin() + long(n)))
+          : morton_permutation(x, y, m_.D);
+  std::vector<std::int32_t> inv(S);
   for (std::size_t i = 0; i < S; ++i) inv[i] = std::int32_t(i);  // padding stays
   for (std::size_t k = 0; k < n; ++k) inv[std::size_t(perm[k])] = std::int32_t(k);
   m_.reorder(perm);

@@ -121,6 +121,18 @@ int lattice_neighbours(double re_over_D);
 /// Interleaves the bits of (ix, iy): the Morton key of a cell.
 std::uint64_t morton_key(std::uint32_t ix, std::uint32_t iy) noexcept;
 
+/// The permutation (new index k holds point perm[k]) that puts the points
+/// (x[i], y[i]) row by row: key (llround((y - y_ref) / D), x, y), ties by
+/// index (particle_order::rows; the failure solver re-sorts current
+/// positions with it).
+std::vector<std::int32_t> row_permutation(std::span<const double> x, std::span<const double> y,
+                                          double D, double y_ref);
+/// The same for the Morton order of cells of size `cell` from the points'
+/// lowest corner: key (Morton key, y, x), ties by index; cell indices beyond
+/// 2^32 - 3 are clamped (a long run-out folds into the last cells).
+std::vector<std::int32_t> morton_permutation(std::span<const double> x, std::span<const double> y,
+                                             double cell);
+
 /// The run table of a neighbour table (neighbour_view::runs), either layout:
 /// for each group of max_lanes particles and slot k the first neighbour
 /// index when the group's neighbours in slot k are consecutive, else -1.
