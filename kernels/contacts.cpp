@@ -129,6 +129,20 @@ contact_candidates build_contact_candidates(const neighbour_view<Real>& nv,
   return c;
 }
 
+template <class Real>
+void mark_open_slots(const neighbour_view<Real>& nv, const Real* w, std::size_t i,
+                     std::uint64_t* bits) noexcept {
+  const std::size_t base = nv.slot_base(i), step = nv.slot_step();
+  for (int q = 0; q < open_slot_words(nv.slots); ++q) {
+    std::uint64_t b = 0;
+    for (int k = 64 * q; k < std::min(nv.slots, 64 * q + 64); ++k) {
+      const std::size_t off = base + std::size_t(k) * step;
+      b |= std::uint64_t((std::size_t(nv.j[off]) != i) & (w[off] == Real(0))) << (k - 64 * q);
+    }
+    bits[std::size_t(q) * nv.stride + i] = b;
+  }
+}
+
 namespace {
 
 // The contact's kinematics, as a bond's (failure_body.hpp) with the
@@ -200,30 +214,28 @@ void contact_pass(const contact_view<Real>& cv, const contact_candidates& cand,
       ++cnt;
       ++formed;
     };
-    // 1. formation: broken (or never-bonded wall) slots, then the Verlet pairs.
-    // The broken slots closer than the contact distance are found first
-    // without branches (most broken bonds are apart, and the test of each is
-    // a coin toss for the branch predictor): rr exactly as contact_kinematics
-    // computes it, so try_form decides alike.
-    if (g.open[i] > 0) {
+    // 1. formation: the open bond slots (broken, or never bonded to a wall),
+    // then the Verlet pairs. The open slots closer than the contact distance
+    // are found first without branches (most broken bonds are apart, and the
+    // test of each is a coin toss for the branch predictor): rr exactly as
+    // contact_kinematics computes it, so try_form decides alike.
+    if (g.open_bits) {
       const std::size_t base = nv.slot_base(i), step = nv.slot_step();
       const double xi = g.x0[i], yi = g.y0[i];
       const Real uxi = s.ux[i], uyi = s.uy[i];
-      for (int k0 = 0; k0 < nv.slots; k0 += 64) {  // 64 slots per mask
-        const int k1 = std::min(nv.slots, k0 + 64);
+      for (int q = 0; q < open_slot_words(nv.slots); ++q) {
         std::uint64_t close = 0;
-        for (int k = k0; k < k1; ++k) {
-          const std::size_t off = base + std::size_t(k) * step;
-          const std::size_t j = std::size_t(nv.j[off]);
+        for (std::uint64_t b = g.open_bits[std::size_t(q) * stride + i]; b; b &= b - 1) {
+          const int k = std::countr_zero(b);
+          const std::size_t j = std::size_t(nv.j[base + std::size_t(64 * q + k) * step]);
           const Real rx = Real(g.x0[j] - xi) + (s.ux[j] - uxi);
           const Real ry = Real(g.y0[j] - yi) + (s.uy[j] - uyi);
-          const bool c = (j != i) & (g.bond_w[off] == Real(0)) & (rx * rx + ry * ry < d2);
-          close |= std::uint64_t(c) << (k - k0);
+          close |= std::uint64_t(rx * rx + ry * ry < d2) << k;
         }
         while (close) {
-          const int k = k0 + std::countr_zero(close);
+          const int k = std::countr_zero(close);
           close &= close - 1;
-          try_form(std::size_t(nv.j[base + std::size_t(k) * step]));
+          try_form(std::size_t(nv.j[base + std::size_t(64 * q + k) * step]));
         }
       }
     }
@@ -306,6 +318,8 @@ void contact_pass(const contact_view<Real>& cv, const contact_candidates& cand,
   template contact_candidates build_contact_candidates<R>(                                       \
       const neighbour_view<R>&, const contact_geometry<R>&, const state_view<R>&, std::size_t,   \
       double);                                                                                    \
+  template void mark_open_slots<R>(const neighbour_view<R>&, const R*, std::size_t,            \
+                                   std::uint64_t*) noexcept;                                      \
   template void contact_pass<R>(const contact_view<R>&, const contact_candidates&,               \
                                 const neighbour_view<R>&, const contact_geometry<R>&,            \
                                 const strength_view<R>&, const material_view<R>&,                \

@@ -41,7 +41,6 @@ failure_solver<Real>::failure_solver(model<Real>& m, double dt, const dt_estimat
   broken_.assign(S, Real(0));
   real_.assign(S, 0);
   fixed_.assign(S, 0);
-  open_.assign(S, 0);
   double vp = 0;
   for (const material& mt : m_.materials) vp = std::max(vp, mt.vp());
   max_speed_ = opt_.max_speed > 0 ? opt_.max_speed : 100 * vp;
@@ -53,6 +52,7 @@ failure_solver<Real>::failure_solver(model<Real>& m, double dt, const dt_estimat
     else
       mass_[i] = Real(1) / m_.inv_m[i];
   }
+  compute_open_bits();
   // contacts
   const std::size_t C = std::size_t(opt_.contact_capacity);
   cj_.assign(C * S, -1);
@@ -192,11 +192,23 @@ void failure_solver<Real>::unbond(const std::function<bool(std::int32_t, std::in
       if (!real_[i] || j == i || j >= m_.n || !real_[j] || bonds_.w[off] == Real(0)) continue;
       if (unbonded(m_.id[i], m_.id[j])) {
         bonds_.w[off] = bonds_.w_initial[off] = Real(0);
-        ++open_[i];
-        any_open_ = true;
       }
     }
   bonds_.compute_changed(m_);
+  compute_open_bits();
+}
+
+template <class Real>
+void failure_solver<Real>::compute_open_bits() {
+  const neighbour_view<Real> nv = bonds_.neighbours(m_);
+  open_bits_.assign(std::size_t(open_slot_words(m_.slots)) * m_.stride, 0);
+  any_open_ = false;
+  for (std::size_t i = 0; i < m_.n; ++i) {
+    if (!real_[i]) continue;
+    mark_open_slots(nv, bonds_.w.data(), i, open_bits_.data());
+    for (int q = 0; q < open_slot_words(m_.slots); ++q)
+      any_open_ = any_open_ || open_bits_[std::size_t(q) * m_.stride + i] != 0;
+  }
 }
 
 template <class Real>
@@ -384,7 +396,8 @@ void failure_solver<Real>::resort() {
   bonds_.compute_runs();
   bonds_.compute_changed(m_);
   for (auto* a : {&coh_, &tanphi_, &mass_, &slipped_, &broken_}) permute_rows(*a, perm, n);
-  for (auto* a : {&real_, &fixed_, &open_, &ccount_}) permute_rows(*a, perm, n);
+  for (auto* a : {&real_, &fixed_, &ccount_}) permute_rows(*a, perm, n);
+  compute_open_bits();
   for (std::size_t q = 0; q < 4; ++q) {
     avector<std::int32_t> blk(ccounts_.begin() + long(q * S), ccounts_.begin() + long((q + 1) * S));
     permute_rows(blk, perm, n);
@@ -509,10 +522,11 @@ void failure_solver<Real>::node_force() {
   ex_.parallel_for(m_.stride, opt_.grain, [&](std::size_t b, std::size_t e) {
     failure_force_pass<Real>(ki, v.nv, v.bs, v.st, v.mv, v.sv, v.pc, p, body, counts, jump, v.f, b, e);
     bool any = false;
-    for (std::size_t i = b; i < e; ++i) {
-      open_[i] += std::int32_t(broken_[i]);
-      any = any || broken_[i] != Real(0);
-    }
+    for (std::size_t i = b; i < e; ++i)
+      if (broken_[i] != Real(0)) {  // a bond of i broke: its open slots anew
+        mark_open_slots(v.nv, v.bs.w, i, open_bits_.data());
+        any = true;
+      }
     if (any) broke.store(true, std::memory_order_relaxed);  // once per task
   });
   if (broke.load()) any_open_ = true;
@@ -536,8 +550,7 @@ void failure_solver<Real>::node_contacts() {
   g.y0 = m_.y0.data();
   g.real = real_.data();
   g.fixed = fixed_.data();
-  g.bond_w = bonds_.w.data();
-  g.open = open_.data();
+  g.open_bits = open_bits_.data();
   g.contact_distance = Real(opt_.contact_distance_over_D * m_.D);
   g.re = Real(m_.re);
   const contact_view<Real> cv = contacts();

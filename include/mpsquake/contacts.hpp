@@ -65,11 +65,25 @@ struct contact_geometry {
   const double* y0 = nullptr;
   const std::int32_t* real = nullptr;  ///< [stride] 1 for a real, movable-or-fixed particle, 0 hole/padding
   const std::int32_t* fixed = nullptr; ///< [stride] 1 for a fixed (rigid) particle
-  const Real* bond_w = nullptr;        ///< bond slot weights (bond_state_view::w)
-  const std::int32_t* open = nullptr;  ///< [stride] bond slots with w = 0 to a real partner
+  /// The open bond slots (mark_open_slots), [open_slot_words(slots) * stride];
+  /// nullptr: no contact forms from a bond slot
+  const std::uint64_t* open_bits = nullptr;
   Real contact_distance = 0;           ///< D
   Real re = 0;                         ///< influence radius (the weight of a contact)
 };
+
+/// The open bond slots of a particle as a bit set: slot k is open when its
+/// bond is broken or was never made (w = 0) and it is not empty (j != i).
+/// Slot k of particle i is bit k % 64 of bits[(k / 64) * stride + i]; a
+/// particle has open_slot_words(slots) words. The contact pass looks for new
+/// contacts in the open slots only, so it reads neither the weights nor the
+/// slots of the intact bonds.
+constexpr int open_slot_words(int slots) noexcept { return (slots + 63) / 64; }
+
+/// Sets the words of particle i from the weights w (in the layout of nv).
+template <class Real>
+void mark_open_slots(const neighbour_view<Real>& nv, const Real* w, std::size_t i,
+                     std::uint64_t* bits) noexcept;
 
 /// Builds the Verlet list: never-bonded pairs (no bond slot of i points at
 /// j) of real particles, not both fixed, closer than `radius` at the current

@@ -221,8 +221,12 @@ class failure_solver {
   mpsquake::bond_state<Real> bonds_;
   // per particle
   avector<Real> coh_, tanphi_, mass_, slipped_, broken_;
-  avector<std::int32_t> real_, fixed_, open_;
-  bool any_open_ = false;         ///< some open_[i] > 0 (a broken or unbonded slot)
+  avector<std::int32_t> real_, fixed_;
+  /// The open bond slots of each particle (mark_open_slots): rebuilt for a
+  /// particle whose bond broke, and for all after unbond and a re-sort
+  avector<std::uint64_t> open_bits_;
+  void compute_open_bits();
+  bool any_open_ = false;         ///< some particle has an open slot
   bool ccounts_written_ = false;  ///< the contact pass has run since ccounts_ was zeroed
   std::int64_t contact_slots_ = 0;  ///< contact slots in use after the last step (both ends)
   // contacts

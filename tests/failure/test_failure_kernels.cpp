@@ -392,7 +392,8 @@ struct contact_fixture {
   model<Real> m;
   bond_state<Real> bs;
   strength_arrays<Real> st;
-  avector<std::int32_t> cj, count, counts, real, fixed, open;
+  avector<std::int32_t> cj, count, counts, real, fixed;
+  avector<std::uint64_t> open;  // mark_open_slots
   avector<Real> r0x, r0y, inv, w, fx, fy, tq;
   static constexpr int cap = 8;
   explicit contact_fixture(model<Real> mm) : m(std::move(mm)) {
@@ -404,7 +405,7 @@ struct contact_fixture {
     counts.assign(4 * S, 0);
     real.assign(S, 0);
     fixed.assign(S, 0);
-    open.assign(S, 0);
+    open.assign(std::size_t(open_slot_words(m.slots)) * S, 0);
     for (std::size_t i = 0; i < m.n; ++i) real[i] = 1;
     for (avector<Real>* a : {&r0x, &r0y, &inv, &w}) a->assign(cap * S, Real(0));
     for (avector<Real>* a : {&fx, &fy, &tq}) a->assign(S, Real(0));
@@ -418,8 +419,7 @@ struct contact_fixture {
     g.y0 = m.y0.data();
     g.real = real.data();
     g.fixed = fixed.data();
-    g.bond_w = bs.w.data();
-    g.open = open.data();
+    g.open_bits = open.data();
     g.contact_distance = Real(m.D);
     g.re = Real(m.re);
     contact_view<Real> cv{cap,      m.stride,   cj.data(), r0x.data(), r0y.data(),
@@ -496,7 +496,8 @@ TEMPLATE_TEST_CASE("contacts: a broken bond becomes a contact when the particles
   contact_fixture<Real> f(pair_body<Real>());
   const std::size_t off = slot_of(f.m, 0, 1), back = slot_of(f.m, 1, 0);
   f.bs.w[off] = f.bs.w[back] = Real(0);  // broken
-  f.open[0] = f.open[1] = 1;
+  for (std::size_t i : {0, 1}) mark_open_slots(f.m.neighbours(), f.bs.w.data(), i, f.open.data());
+  CHECK(f.open[0] == std::uint64_t(1) << (off - f.m.neighbours().slot_base(0)) / f.m.neighbours().slot_step());
   contact_candidates none;
   f.run(none);
   CHECK(f.count[0] == 0);  // exactly D apart: not closer than D
