@@ -30,14 +30,18 @@
 //                      timed (PauseTiming). Counters: slipping bonds per step,
 //                      bonds broken per step, contacts (mean over the timed
 //                      steps), candidate builds per step, as fractions of the bonds
+//     failing_twopass  failing with the pressure and force passes run one after
+//                      the other over all particles (failure_solver_options::fused
+//                      = false) instead of as one sweep (the default)
 //     <variant>_morton the same four on the block stored in the Morton order of
 //                      cells of re (particle_order::morton) instead of row by row
 //                      (particle_order::rows, the default): the neighbours of a
 //                      batch gathered instead of loaded as contiguous runs
-//   BM_ContactShare/<failure|failing>/<N>/<threads>
-//     the same two workloads; counters: the share of the step's wall time in each
+//   BM_ContactShare/<failure|failing|failing_twopass>/<N>/<threads>
+//     the same workloads; counters: the share of the step's wall time in each
 //     node from failure_solver::timings() (share_candidates, share_pressure,
-//     share_force, share_contacts, share_walls, share_integrate, share_counts) and
+//     share_force, share_contacts, share_walls, share_integrate, share_counts;
+//     with the fused sweep the pressure's time is in share_force) and
 //     contact_share = share_candidates + share_contacts (as the collapse report
 //     of mpsquake run computes it)
 //   BM_Centrifuge/<elastic|failure>/<threads>
@@ -252,10 +256,12 @@ void BM_FailureQuiet(benchmark::State& st, block_size b, bool shares, unsigned t
 }
 
 // actively failing: batches of `failing_batch` timed steps from the saved state
-void BM_Failing(benchmark::State& st, block_size b, bool shares, unsigned threads, particle_order o) {
+void BM_Failing(benchmark::State& st, block_size b, bool shares, unsigned threads, particle_order o,
+                bool fused) {
   const model<double>& saved = cached_body(body_kind::failing, b, o);
   failure_solver_options fo;
   fo.grain = grain;
+  fo.fused = fused;
   double sec = 0;
   std::size_t steps = 0;
   double slipping = 0, broken = 0, contacts = 0, formed = 0, builds = 0, broken_warm = 0;
@@ -314,7 +320,8 @@ void BM_Failing(benchmark::State& st, block_size b, bool shares, unsigned thread
   st.counters["candidate_builds_per_step"] = builds / ns;
   if (shares) share_counters(st, failure_timings{}, acc);
   st.SetLabel(std::string(isa_name(best_isa())) + ", " + std::to_string(failing_batch) +
-              " timed steps per batch from a saved state, " + order_name(o) + " order");
+              " timed steps per batch from a saved state, " + order_name(o) + " order" +
+              (fused ? "" : ", pressure and force in two passes"));
 }
 
 // --------------------------------------------------------- centrifuge scene
@@ -423,13 +430,15 @@ void register_all(bool centrifuge_scene) {
       common(benchmark::RegisterBenchmark(("BM_StepScaling/elastic" + tail).c_str(), BM_Elastic, b, false, t, rows));
       common(benchmark::RegisterBenchmark(("BM_StepScaling/elastic_lattice" + tail).c_str(), BM_Elastic, b, true, t, rows));
       common(benchmark::RegisterBenchmark(("BM_StepScaling/failure" + tail).c_str(), BM_FailureQuiet, b, false, t, rows));
-      common(benchmark::RegisterBenchmark(("BM_StepScaling/failing" + tail).c_str(), BM_Failing, b, false, t, rows));
+      common(benchmark::RegisterBenchmark(("BM_StepScaling/failing" + tail).c_str(), BM_Failing, b, false, t, rows, true));
+      common(benchmark::RegisterBenchmark(("BM_StepScaling/failing_twopass" + tail).c_str(), BM_Failing, b, false, t, rows, false));
       common(benchmark::RegisterBenchmark(("BM_StepScaling/elastic_morton" + tail).c_str(), BM_Elastic, b, false, t, morton));
       common(benchmark::RegisterBenchmark(("BM_StepScaling/elastic_lattice_morton" + tail).c_str(), BM_Elastic, b, true, t, morton));
       common(benchmark::RegisterBenchmark(("BM_StepScaling/failure_morton" + tail).c_str(), BM_FailureQuiet, b, false, t, morton));
-      common(benchmark::RegisterBenchmark(("BM_StepScaling/failing_morton" + tail).c_str(), BM_Failing, b, false, t, morton));
+      common(benchmark::RegisterBenchmark(("BM_StepScaling/failing_morton" + tail).c_str(), BM_Failing, b, false, t, morton, true));
       common(benchmark::RegisterBenchmark(("BM_ContactShare/failure" + tail).c_str(), BM_FailureQuiet, b, true, t, rows));
-      common(benchmark::RegisterBenchmark(("BM_ContactShare/failing" + tail).c_str(), BM_Failing, b, true, t, rows));
+      common(benchmark::RegisterBenchmark(("BM_ContactShare/failing" + tail).c_str(), BM_Failing, b, true, t, rows, true));
+      common(benchmark::RegisterBenchmark(("BM_ContactShare/failing_twopass" + tail).c_str(), BM_Failing, b, true, t, rows, false));
     }
   if (!centrifuge_scene) return;
   for (unsigned t : {1u, 2u}) {

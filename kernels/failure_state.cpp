@@ -1,5 +1,6 @@
 // kernels/failure_state.cpp: the bond state and strength arrays of a scene
 // with failure, made from a model (see mpsquake/failure.hpp).
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -64,6 +65,12 @@ void bond_state<Real>::compute_runs() {
   nv.j = j.data();
   nv.block = block;
   runs = run_table(nv);
+  reach = 0;
+  for (int k = 0; k < slots; ++k)
+    for (std::size_t i = 0; i < nv.stride; ++i) {
+      const std::size_t jj = std::size_t(j[nv.at(k, i)]);
+      reach = std::max(reach, jj > i ? jj - i : i - jj);
+    }
 }
 
 template <class Real>

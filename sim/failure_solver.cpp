@@ -25,6 +25,9 @@ failure_solver<Real>::failure_solver(model<Real>& m, double dt, const dt_estimat
                                 std::to_string(max_lanes));
   if (!isa_available(opt_.kernels))
     throw std::invalid_argument("failure_solver_options.kernels: instruction set not available");
+  if (opt_.fused_block == 0 || opt_.fused_block % max_lanes != 0)
+    throw std::invalid_argument("failure_solver_options.fused_block: expected a positive multiple of " +
+                                std::to_string(max_lanes));
   if (opt_.contact_capacity < 1)
     throw std::invalid_argument("failure_solver_options.contact_capacity: expected >= 1");
   if (!(opt_.skin_over_D > 0))
@@ -496,40 +499,94 @@ void failure_solver<Real>::node_candidates() {
   body_ay_ = ay;
 }
 
+// The fused sweep (failure_solver_options::fused): a task [b, e) computes
+// the forces of [lo, hi), the particles whose neighbours (within the reach L)
+// are all its own, as soon as their neighbours' pressures are done; the
+// strips [b, lo) and [hi, e) follow in node_force, after every pressure. The
+// executor splits the same range alike both times (n and grain the same).
+namespace {
+struct fused_span {
+  std::size_t lo, hi;
+};
+inline fused_span fused_interior(std::size_t b, std::size_t e, std::size_t n, std::size_t L) {
+  const std::size_t lo = b == 0 ? 0 : b + L;
+  const std::size_t hi = e == n ? e : (e >= L ? e - L : 0);
+  if (lo >= hi) return {e, e};  // no interior: all of it in node_force
+  return {lo, hi};
+}
+inline std::size_t lanes_up(std::size_t x) { return (x + max_lanes - 1) / max_lanes * max_lanes; }
+inline std::size_t lanes_down(std::size_t x) { return x / max_lanes * max_lanes; }
+}  // namespace
+
+template <class Real>
+void failure_solver<Real>::force_range(const step_views& v, std::size_t b, std::size_t e,
+                                       std::atomic<bool>& broke) {
+  if (b >= e) return;
+  const Real* p = m_.p.data();
+  const force_view<Real> jump =
+      m_.damped() ? force_view<Real>{m_.gx_prev.data(), m_.gy_prev.data(), m_.gt_prev.data()}
+                  : force_view<Real>{};
+  const failure_counts<Real> counts{slipped_.data(), broken_.data()};
+  failure_force_pass<Real>(opt_.kernels, v.nv, v.bs, v.st, v.mv, v.sv, v.pc, p, body_, counts, jump,
+                           v.f, b, e);
+  bool any = false;
+  for (std::size_t i = b; i < e; ++i)
+    if (broken_[i] != Real(0)) {  // a bond of i broke: its open slots anew
+      mark_open_slots(v.nv, v.bs.w, i, open_bits_.data());
+      any = true;
+    }
+  if (any) broke.store(true, std::memory_order_relaxed);  // once per range
+}
+
 template <class Real>
 void failure_solver<Real>::node_pressure() {
-  lap_timer t(timings_.pressure);
   const isa ki = opt_.kernels;
   const step_views v = views_now();
   Real* p = m_.p.data();
-  ex_.parallel_for(m_.stride, opt_.grain, [&](std::size_t b, std::size_t e) {
-    failure_pressure_pass<Real>(ki, v.nv, v.bs, v.mv, v.sv, v.pc, p, b, e);
+  const std::size_t S = m_.stride;
+  if (!opt_.fused) {
+    lap_timer t(timings_.pressure);
+    ex_.parallel_for(S, opt_.grain, [&](std::size_t b, std::size_t e) {
+      failure_pressure_pass<Real>(ki, v.nv, v.bs, v.mv, v.sv, v.pc, p, b, e);
+    });
+    return;
+  }
+  lap_timer t(timings_.force);
+  broke_.store(false);
+  const std::size_t L = lanes_up(bonds_.reach), blk = opt_.fused_block;
+  ex_.parallel_for(S, opt_.grain, [&](std::size_t b, std::size_t e) {
+    const fused_span in = fused_interior(b, e, S, L);
+    std::size_t done = in.lo;  // forces done in [in.lo, done)
+    for (std::size_t x = b; x < e; x += blk) {
+      const std::size_t pe = std::min(e, x + blk);
+      failure_pressure_pass<Real>(ki, v.nv, v.bs, v.mv, v.sv, v.pc, p, x, pe);
+      // the pressures of [b, pe) are done: the forces up to pe - L can follow
+      const std::size_t front = pe == e ? in.hi : std::min(in.hi, pe >= L ? lanes_down(pe - L) : 0);
+      if (front > done) {
+        force_range(v, done, front, broke_);
+        done = front;
+      }
+    }
   });
 }
 
 template <class Real>
 void failure_solver<Real>::node_force() {
   lap_timer t(timings_.force);
-  const isa ki = opt_.kernels;
   const step_views v = views_now();
-  const Real* p = m_.p.data();
-  const force_view<Real> jump =
-      m_.damped() ? force_view<Real>{m_.gx_prev.data(), m_.gy_prev.data(), m_.gt_prev.data()}
-                  : force_view<Real>{};
-  const failure_counts<Real> counts{slipped_.data(), broken_.data()};
-  const body_force_view<Real> body = body_;
-  std::atomic<bool> broke{false};
-  ex_.parallel_for(m_.stride, opt_.grain, [&](std::size_t b, std::size_t e) {
-    failure_force_pass<Real>(ki, v.nv, v.bs, v.st, v.mv, v.sv, v.pc, p, body, counts, jump, v.f, b, e);
-    bool any = false;
-    for (std::size_t i = b; i < e; ++i)
-      if (broken_[i] != Real(0)) {  // a bond of i broke: its open slots anew
-        mark_open_slots(v.nv, v.bs.w, i, open_bits_.data());
-        any = true;
-      }
-    if (any) broke.store(true, std::memory_order_relaxed);  // once per task
+  const std::size_t S = m_.stride;
+  if (!opt_.fused) broke_.store(false);
+  const std::size_t L = lanes_up(bonds_.reach);
+  ex_.parallel_for(S, opt_.grain, [&](std::size_t b, std::size_t e) {
+    if (!opt_.fused) {
+      force_range(v, b, e, broke_);
+      return;
+    }
+    const fused_span in = fused_interior(b, e, S, L);  // as node_pressure split it
+    force_range(v, b, in.lo, broke_);
+    force_range(v, in.hi, e, broke_);
   });
-  if (broke.load()) any_open_ = true;
+  if (broke_.load()) any_open_ = true;
 }
 
 // With no contact, no open bond slot and no candidate pair anywhere the

@@ -92,6 +92,10 @@ struct bond_state {
   /// The run table of j (neighbour_view::runs): rebuild it (compute_runs)
   /// whenever j changes.
   avector<std::int32_t> runs;
+  /// The largest |j - i| over the slots that do not point at their own
+  /// particle: how far in index a particle's neighbours reach.
+  std::size_t reach = 0;
+  /// Rebuilds runs and reach.
   void compute_runs();
   /// bond_state_view::changed; rebuild it (compute_changed) after changing
   /// r0, w or j outside the kernels (from_model builds it).

@@ -28,6 +28,7 @@
 // A scene without failure never builds this solver (elastic_solver runs it
 // at the elastic speed).
 #pragma once
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -72,6 +73,16 @@ struct failure_solver_options {
   /// results (the same sums in the same order); the blocked layout streams
   /// one run per array instead of one per slot.
   std::size_t bond_block = max_lanes;
+  /// Run the pressure and force passes as one sweep: each task computes the
+  /// pressure of its particles block by block and, lagging by the neighbour
+  /// reach (bond_state::reach), the forces of those whose neighbours all
+  /// have theirs, while their bond state is still in cache; the particles
+  /// within the reach of a task's ends follow after all pressures. Invisible
+  /// in the results (every particle's pressure and force are the same
+  /// operations on the same values). The sweep's time is counted as force
+  /// (failure_timings::pressure stays 0). false: two passes.
+  bool fused = true;
+  std::size_t fused_block = 256;  ///< particles per block of the sweep (a multiple of max_lanes)
 };
 
 /// Totals over the whole body (each bond / contact counted once).
@@ -189,6 +200,8 @@ class failure_solver {
   void node_integrate();
   void node_counts();
   struct step_views;               ///< the views every node reads (sim/failure_solver.cpp)
+  /// The force pass over [b, e) and the open slots of the particles whose bonds broke
+  void force_range(const step_views& v, std::size_t b, std::size_t e, std::atomic<bool>& broke);
   step_views views_now();
   struct graph;
   std::unique_ptr<graph> graph_;  ///< with a tbb_executor, built at the first step
@@ -226,6 +239,7 @@ class failure_solver {
   /// particle whose bond broke, and for all after unbond and a re-sort
   avector<std::uint64_t> open_bits_;
   void compute_open_bits();
+  std::atomic<bool> broke_{false};  ///< some bond broke in this step's force pass
   bool any_open_ = false;         ///< some particle has an open slot
   bool ccounts_written_ = false;  ///< the contact pass has run since ccounts_ was zeroed
   std::int64_t contact_slots_ = 0;  ///< contact slots in use after the last step (both ends)

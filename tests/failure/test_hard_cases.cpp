@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <tuple>
 
 #include "mpsquake/diagnostics.hpp"
 #include "mpsquake/executor.hpp"
@@ -267,19 +268,27 @@ TEST_CASE("re-sorting the particles (row or Morton order) changes no bit of the 
 }
 
 TEST_CASE("the failure step is bitwise the same for 1, 2 and 4 threads and the serial executor, "
-          "and for the slot-major and blocked bond tables",
+          "for the slot-major and blocked bond tables, and for the fused and separate pressure "
+          "and force passes",
           "[determinism]") {
   // a weak block falling onto a frictional plane and breaking: bonds break
   // and slip, contacts form, the plane wall acts, the particles are re-sorted
   const lattice_spec s = soil_block(12, 6, 2e3, 25);
-  auto run = [&](executor& ex, std::vector<double>& out, std::size_t block = max_lanes) {
+  struct variant {
+    std::size_t block = max_lanes, grain = 64;  // grain 64: several blocks per thread
+    bool fused = true;
+    std::size_t fused_block = 256;
+  };
+  auto run = [&](executor& ex, std::vector<double>& out, variant va = {}) {
     model<double> m = build_lattice<double>(s);
     for (std::size_t i = 0; i < m.n; ++i) m.vy[i] = -8 + 0.5 * std::sin(double(i));
     const dt_estimate lim = estimate_stable_dt(m);
     failure_solver_options o;
-    o.grain = 64;  // several blocks per thread
+    o.grain = va.grain;
     o.resort_over_D = 1.0;
-    o.bond_block = block;
+    o.bond_block = va.block;
+    o.fused = va.fused;
+    o.fused_block = va.fused_block;
     failure_solver<double> sol(m, 0.5 * lim.dt_limit, lim, ex, o);
     sol.set_gravity(0, -9.81);
     sol.add_wall(0, -1, 0, 1, 25);
@@ -319,10 +328,33 @@ TEST_CASE("the failure step is bitwise the same for 1, 2 and 4 threads and the s
   for (std::size_t block : {std::size_t(0)}) {
     tbb_executor ex(2);
     std::vector<double> got;
-    run(ex, got, block);
+    variant va;
+    va.block = block;
+    run(ex, got, va);
     INFO("bond_block " << block);
     REQUIRE(got.size() == ref.size());
     CHECK(std::memcmp(got.data(), ref.data(), got.size() * sizeof(double)) == 0);
+  }
+  // the pressure and force passes separate; fused in one range (all forces
+  // lagging the pressures by the reach, in blocks of 16 or 256) and in
+  // ranges of 128 (the ends' strips after the pressures); on 2 threads
+  for (auto [fused, grain, fblock] : {std::tuple{false, 64, 256}, {true, 1 << 20, 16},
+                                      {true, 1 << 20, 256}, {true, 128, 32}}) {
+    variant va;
+    va.fused = fused;
+    va.grain = std::size_t(grain);
+    va.fused_block = std::size_t(fblock);
+    INFO("fused " << fused << ", grain " << grain << ", fused_block " << fblock);
+    for (int ex_kind = 0; ex_kind < 2; ++ex_kind) {
+      serial_executor se1;
+      tbb_executor t2(2);
+      executor& ex = ex_kind ? static_cast<executor&>(t2) : static_cast<executor&>(se1);
+      std::vector<double> got;
+      run(ex, got, va);
+      INFO((ex_kind ? "2 threads" : "serial"));
+      REQUIRE(got.size() == ref.size());
+      CHECK(std::memcmp(got.data(), ref.data(), got.size() * sizeof(double)) == 0);
+    }
   }
 }
 
