@@ -455,6 +455,10 @@ struct failure_solver<Real>::graph {
 };
 
 namespace {
+using sweep_clock = std::chrono::steady_clock;
+inline std::int64_t sweep_ns(sweep_clock::time_point a, sweep_clock::time_point b) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(b - a).count();
+}
 struct lap_timer {
   std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
   double& acc;
@@ -522,6 +526,7 @@ template <class Real>
 void failure_solver<Real>::force_range(const step_views& v, std::size_t b, std::size_t e,
                                        std::atomic<bool>& broke) {
   if (b >= e) return;
+  const auto t0 = sweep_clock::now();
   const Real* p = m_.p.data();
   const force_view<Real> jump =
       m_.damped() ? force_view<Real>{m_.gx_prev.data(), m_.gy_prev.data(), m_.gt_prev.data()}
@@ -536,6 +541,35 @@ void failure_solver<Real>::force_range(const step_views& v, std::size_t b, std::
       any = true;
     }
   if (any) broke.store(true, std::memory_order_relaxed);  // once per range
+  if (!opt_.fused) return;
+  const auto t1 = sweep_clock::now();
+  sweep_ns_[1].fetch_add(sweep_ns(t0, t1), std::memory_order_relaxed);
+  // fused: the contacts of [b, e) next, their bonds' forces done. The pass
+  // runs where node_contacts would run it: everywhere if some slot was open,
+  // some contact or candidate existed before the step, and where a bond broke
+  // in this step; elsewhere it would only write zero counts (kept zero here)
+  if (contacts_on_ || any) {
+    const contact_view<Real> cv = contacts();
+    contact_pass<Real>(cv, cand_, v.nv, contact_geom(), v.st, v.mv, v.sv, v.pc, v.f, ccounts_.data(),
+                       b, e);
+  } else if (ccounts_written_) {
+    for (std::size_t q = 0; q < 4; ++q)
+      std::fill(ccounts_.begin() + long(q * m_.stride + b), ccounts_.begin() + long(q * m_.stride + e), 0);
+  }
+  sweep_ns_[2].fetch_add(sweep_ns(t1, sweep_clock::now()), std::memory_order_relaxed);
+}
+
+template <class Real>
+contact_geometry<Real> failure_solver<Real>::contact_geom() const {
+  contact_geometry<Real> g;
+  g.x0 = m_.x0.data();
+  g.y0 = m_.y0.data();
+  g.real = real_.data();
+  g.fixed = fixed_.data();
+  g.open_bits = open_bits_.data();
+  g.contact_distance = Real(opt_.contact_distance_over_D * m_.D);
+  g.re = Real(m_.re);
+  return g;
 }
 
 template <class Real>
@@ -551,15 +585,19 @@ void failure_solver<Real>::node_pressure() {
     });
     return;
   }
-  lap_timer t(timings_.force);
+  sweep_t0_ = sweep_clock::now();
+  for (auto& a : sweep_ns_) a.store(0);
   broke_.store(false);
+  contacts_on_ = any_open_ || contact_slots_ != 0 || !cand_.j.empty();
   const std::size_t L = lanes_up(bonds_.reach), blk = opt_.fused_block;
   ex_.parallel_for(S, opt_.grain, [&](std::size_t b, std::size_t e) {
     const fused_span in = fused_interior(b, e, S, L);
     std::size_t done = in.lo;  // forces done in [in.lo, done)
     for (std::size_t x = b; x < e; x += blk) {
       const std::size_t pe = std::min(e, x + blk);
+      const auto t0 = sweep_clock::now();
       failure_pressure_pass<Real>(ki, v.nv, v.bs, v.mv, v.sv, v.pc, p, x, pe);
+      sweep_ns_[0].fetch_add(sweep_ns(t0, sweep_clock::now()), std::memory_order_relaxed);
       // the pressures of [b, pe) are done: the forces up to pe - L can follow
       const std::size_t front = pe == e ? in.hi : std::min(in.hi, pe >= L ? lanes_down(pe - L) : 0);
       if (front > done) {
@@ -572,21 +610,42 @@ void failure_solver<Real>::node_pressure() {
 
 template <class Real>
 void failure_solver<Real>::node_force() {
+  if (opt_.fused) {
+    node_force_fused();
+    return;
+  }
   lap_timer t(timings_.force);
   const step_views v = views_now();
   const std::size_t S = m_.stride;
-  if (!opt_.fused) broke_.store(false);
+  broke_.store(false);
+  ex_.parallel_for(S, opt_.grain, [&](std::size_t b, std::size_t e) { force_range(v, b, e, broke_); });
+  if (broke_.load()) any_open_ = true;
+}
+
+// The sweep's second part: the strips at the ends of each task's range. The
+// sweep's wall time is then split among pressure, force and contacts in the
+// proportion of the time its tasks spent in each (summed over the threads).
+template <class Real>
+void failure_solver<Real>::node_force_fused() {
+  const step_views v = views_now();
+  const std::size_t S = m_.stride;
   const std::size_t L = lanes_up(bonds_.reach);
   ex_.parallel_for(S, opt_.grain, [&](std::size_t b, std::size_t e) {
-    if (!opt_.fused) {
-      force_range(v, b, e, broke_);
-      return;
-    }
     const fused_span in = fused_interior(b, e, S, L);  // as node_pressure split it
     force_range(v, b, in.lo, broke_);
     force_range(v, in.hi, e, broke_);
   });
   if (broke_.load()) any_open_ = true;
+  const double swept = std::chrono::duration<double>(sweep_clock::now() - sweep_t0_).count();
+  const double np = double(sweep_ns_[0].load()), nf = double(sweep_ns_[1].load()),
+               nc = double(sweep_ns_[2].load()), sum = np + nf + nc;
+  if (sum > 0) {
+    timings_.pressure += swept * np / sum;
+    timings_.force += swept * nf / sum;
+    timings_.contacts += swept * nc / sum;
+  } else {
+    timings_.force += swept;
+  }
 }
 
 // With no contact, no open bond slot and no candidate pair anywhere the
@@ -594,6 +653,10 @@ void failure_solver<Real>::node_force() {
 // is skipped: a quiet stage does not pay for its task.
 template <class Real>
 void failure_solver<Real>::node_contacts() {
+  if (opt_.fused) {  // done in the sweep, with the forces
+    ccounts_written_ = contacts_on_ || broke_.load();
+    return;
+  }
   lap_timer t(timings_.contacts);
   if (!any_open_ && contact_slots_ == 0 && cand_.j.empty()) {
     if (ccounts_written_) std::fill(ccounts_.begin(), ccounts_.end(), 0);
@@ -602,14 +665,7 @@ void failure_solver<Real>::node_contacts() {
   }
   ccounts_written_ = true;
   const step_views v = views_now();
-  contact_geometry<Real> g;
-  g.x0 = m_.x0.data();
-  g.y0 = m_.y0.data();
-  g.real = real_.data();
-  g.fixed = fixed_.data();
-  g.open_bits = open_bits_.data();
-  g.contact_distance = Real(opt_.contact_distance_over_D * m_.D);
-  g.re = Real(m_.re);
+  const contact_geometry<Real> g = contact_geom();
   const contact_view<Real> cv = contacts();
   ex_.parallel_for(m_.stride, opt_.grain, [&](std::size_t b, std::size_t e) {
     contact_pass<Real>(cv, cand_, v.nv, g, v.st, v.mv, v.sv, v.pc, v.f, ccounts_.data(), b, e);

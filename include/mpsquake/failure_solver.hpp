@@ -29,6 +29,7 @@
 // at the elastic speed).
 #pragma once
 #include <atomic>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -73,14 +74,16 @@ struct failure_solver_options {
   /// results (the same sums in the same order); the blocked layout streams
   /// one run per array instead of one per slot.
   std::size_t bond_block = max_lanes;
-  /// Run the pressure and force passes as one sweep: each task computes the
-  /// pressure of its particles block by block and, lagging by the neighbour
-  /// reach (bond_state::reach), the forces of those whose neighbours all
-  /// have theirs, while their bond state is still in cache; the particles
-  /// within the reach of a task's ends follow after all pressures. Invisible
-  /// in the results (every particle's pressure and force are the same
-  /// operations on the same values). The sweep's time is counted as force
-  /// (failure_timings::pressure stays 0). false: two passes.
+  /// Run the pressure, force and contact passes as one sweep: each task
+  /// computes the pressure of its particles block by block and, lagging by
+  /// the neighbour reach (bond_state::reach), the forces and contacts of
+  /// those whose neighbours all have theirs, while their bond state and
+  /// neighbours are still in cache; the particles within the reach of a
+  /// task's ends follow after all pressures. Invisible in the results (every
+  /// particle's pressure, force and contacts are the same operations on the
+  /// same values). The sweep's wall time is split among
+  /// failure_timings::pressure, force and contacts in the proportion of the
+  /// time its tasks spent in each. false: three passes.
   bool fused = true;
   std::size_t fused_block = 256;  ///< particles per block of the sweep (a multiple of max_lanes)
 };
@@ -240,6 +243,13 @@ class failure_solver {
   avector<std::uint64_t> open_bits_;
   void compute_open_bits();
   std::atomic<bool> broke_{false};  ///< some bond broke in this step's force pass
+  bool contacts_on_ = false;        ///< fused: the contact pass runs everywhere in this step
+  /// fused: the sweep's start, and its tasks' time in pressure, force and
+  /// contacts (ns, summed over the threads)
+  std::chrono::steady_clock::time_point sweep_t0_;
+  std::atomic<std::int64_t> sweep_ns_[3] = {};
+  void node_force_fused();
+  contact_geometry<Real> contact_geom() const;
   bool any_open_ = false;         ///< some particle has an open slot
   bool ccounts_written_ = false;  ///< the contact pass has run since ccounts_ was zeroed
   std::int64_t contact_slots_ = 0;  ///< contact slots in use after the last step (both ends)
