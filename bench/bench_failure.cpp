@@ -30,9 +30,9 @@
 //                      timed (PauseTiming). Counters: slipping bonds per step,
 //                      bonds broken per step, contacts (mean over the timed
 //                      steps), candidate builds per step, as fractions of the bonds
-//     failing_twopass  failing with the pressure and force passes run one after
-//                      the other over all particles (failure_solver_options::fused
-//                      = false) instead of as one sweep (the default)
+//     failing_twopass  failing with the pressure, force and contact passes run one
+//                      after the other over all particles (failure_solver_options::
+//                      fused = false) instead of as one sweep (the default)
 //     <variant>_morton the same four on the block stored in the Morton order of
 //                      cells of re (particle_order::morton) instead of row by row
 //                      (particle_order::rows, the default): the neighbours of a
@@ -41,7 +41,8 @@
 //     the same workloads; counters: the share of the step's wall time in each
 //     node from failure_solver::timings() (share_candidates, share_pressure,
 //     share_force, share_contacts, share_walls, share_integrate, share_counts;
-//     with the fused sweep the pressure's time is in share_force) and
+//     the fused sweep's time split among pressure, force and contacts by its
+//     tasks' time in each) and
 //     contact_share = share_candidates + share_contacts (as the collapse report
 //     of mpsquake run computes it)
 //   BM_Centrifuge/<elastic|failure>/<threads>
@@ -321,7 +322,7 @@ void BM_Failing(benchmark::State& st, block_size b, bool shares, unsigned thread
   if (shares) share_counters(st, failure_timings{}, acc);
   st.SetLabel(std::string(isa_name(best_isa())) + ", " + std::to_string(failing_batch) +
               " timed steps per batch from a saved state, " + order_name(o) + " order" +
-              (fused ? "" : ", pressure and force in two passes"));
+              (fused ? "" : ", pressure, force and contacts in separate passes"));
 }
 
 // --------------------------------------------------------- centrifuge scene

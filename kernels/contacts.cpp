@@ -132,16 +132,11 @@ contact_candidates build_contact_candidates(const neighbour_view<Real>& nv,
 template <class Real>
 void mark_open_slots(const neighbour_view<Real>& nv, const Real* w, std::size_t i,
                      std::uint64_t* bits) noexcept {
-  const std::size_t base = nv.slot_base(i), step = nv.slot_step();
-  // a slot of a run never points at i (neighbour_view::runs): its index need
-  // not be read
-  const std::int32_t* runs = nv.runs ? nv.runs + (i / max_lanes) * std::size_t(nv.slots) : nullptr;
   for (int q = 0; q < open_slot_words(nv.slots); ++q) {
     std::uint64_t b = 0;
     for (int k = 64 * q; k < std::min(nv.slots, 64 * q + 64); ++k) {
-      const std::size_t off = base + std::size_t(k) * step;
-      const bool empty = !(runs && runs[k] >= 0) && std::size_t(nv.j[off]) == i;
-      b |= std::uint64_t(!empty & (w[off] == Real(0))) << (k - 64 * q);
+      const bool open = (nv.neighbour(k, i) != i) & (w[nv.at(k, i)] == Real(0));
+      b |= std::uint64_t(open) << (k - 64 * q);
     }
     bits[std::size_t(q) * nv.stride + i] = b;
   }
@@ -224,22 +219,13 @@ void contact_pass(const contact_view<Real>& cv, const contact_candidates& cand,
     // test of each is a coin toss for the branch predictor): rr exactly as
     // contact_kinematics computes it, so try_form decides alike.
     if (g.open_bits) {
-      const std::size_t base = nv.slot_base(i), step = nv.slot_step();
       const double xi = g.x0[i], yi = g.y0[i];
       const Real uxi = s.ux[i], uyi = s.uy[i];
-      // the partner in slot k: from the run table where the group's slot is
-      // a run (a small table instead of the stream of indices), else loaded
-      const std::int32_t* runs =
-          nv.runs ? nv.runs + (i / max_lanes) * std::size_t(nv.slots) : nullptr;
-      auto partner = [&](int k) {
-        if (runs && runs[k] >= 0) return std::size_t(runs[k]) + i % max_lanes;
-        return std::size_t(nv.j[base + std::size_t(k) * step]);
-      };
       for (int q = 0; q < open_slot_words(nv.slots); ++q) {
         std::uint64_t close = 0;
         for (std::uint64_t b = g.open_bits[std::size_t(q) * stride + i]; b; b &= b - 1) {
           const int k = std::countr_zero(b);
-          const std::size_t j = partner(64 * q + k);
+          const std::size_t j = nv.neighbour(64 * q + k, i);
           const Real rx = Real(g.x0[j] - xi) + (s.ux[j] - uxi);
           const Real ry = Real(g.y0[j] - yi) + (s.uy[j] - uyi);
           close |= std::uint64_t(rx * rx + ry * ry < d2) << k;
@@ -247,7 +233,7 @@ void contact_pass(const contact_view<Real>& cv, const contact_candidates& cand,
         while (close) {
           const int k = std::countr_zero(close);
           close &= close - 1;
-          try_form(partner(64 * q + k));
+          try_form(nv.neighbour(64 * q + k, i));
         }
       }
     }

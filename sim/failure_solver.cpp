@@ -437,9 +437,10 @@ void failure_solver<Real>::resort() {
 // pressure -> force (failure update + bond forces) -> contacts -> walls ->
 // integrate -> counts. With failure_solver_options::fused (the default) the
 // pressure node runs the sweep of pressure, force and contacts, the force
-// node the strips the sweep left, and the contact node only its bookkeeping. With a tbb_executor they are the continue_nodes of a
-// oneTBB flow graph built once per solver (as the elastic step's); with any
-// other executor the same functions run in order. Each node times itself.
+// node the strips the sweep left, and the contact node only its bookkeeping.
+// With a tbb_executor they are the continue_nodes of a oneTBB flow graph
+// built once per solver (as the elastic step's); with any other executor the
+// same functions run in order. Each node times itself.
 template <class Real>
 struct failure_solver<Real>::graph {
   tbb::flow::graph g;

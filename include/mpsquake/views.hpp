@@ -79,6 +79,16 @@ struct neighbour_view {
   }
   std::size_t slot_step() const noexcept { return block ? max_lanes : stride; }
   std::size_t at(int k, std::size_t i) const noexcept { return slot_index(block, slots, stride, k, i); }
+  /// The neighbour in slot k of particle i: j[at(k, i)], taken from the run
+  /// table where the group's slot is a run (a small table instead of the
+  /// index stream; the same value).
+  std::size_t neighbour(int k, std::size_t i) const noexcept {
+    if (runs) {
+      const std::int32_t r = runs[(i / max_lanes) * std::size_t(slots) + std::size_t(k)];
+      if (r >= 0) return std::size_t(r) + i % max_lanes;
+    }
+    return std::size_t(j[at(k, i)]);
+  }
 };
 
 /// Per-particle constants derived from its material.
