@@ -59,10 +59,10 @@
 #include <mpsquake/executor.hpp>
 #include <mpsquake/kernels.hpp>
 #include <mpsquake/model.hpp>
-#include <mpsquake/motion.hpp>
-#include <mpsquake/run.hpp>
-#include <mpsquake/scenes.hpp>
-#include <mpsquake/solver.hpp>
+#include <mpsquake/sim/motion.hpp>
+#include <mpsquake/sim/run.hpp>
+#include <mpsquake/sim/scenes.hpp>
+#include <mpsquake/sim/solver.hpp>
 #include <mpsquake/timestep.hpp>
 
 #include "alt/fused.hpp"

@@ -1,6 +1,6 @@
 // sim/failure_solver.cpp: the step of a scene with failure (see
-// mpsquake/failure_solver.hpp).
-#include "mpsquake/failure_solver.hpp"
+// mpsquake/sim/failure_solver.hpp).
+#include "mpsquake/sim/failure_solver.hpp"
 
 #include <tbb/flow_graph.h>
 

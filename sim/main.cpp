@@ -21,8 +21,8 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "mpsquake/run.hpp"
-#include "mpsquake/verification.hpp"
+#include "mpsquake/sim/run.hpp"
+#include "mpsquake/sim/verification.hpp"
 
 #ifndef MPSQUAKE_SOURCE_DIR
 #define MPSQUAKE_SOURCE_DIR ""

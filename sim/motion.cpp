@@ -51,7 +51,7 @@
 // not control the displacement; the end conditions recover a constant
 // acceleration offset exactly (c1 = offset, c2 = 0) when the true motion itself
 // ends at rest, and start the velocity at 0 (the baseline has no constant term).
-#include "mpsquake/motion.hpp"
+#include "mpsquake/sim/motion.hpp"
 
 #include <algorithm>
 #include <cctype>

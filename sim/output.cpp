@@ -29,7 +29,7 @@
 // sample that opens a new chunk (the superblock's end of file may lag the
 // chunk index), power cuts (nothing is fsync'ed). docs/result-files.md has
 // the details and the test results.
-#include "mpsquake/output.hpp"
+#include "mpsquake/sim/output.hpp"
 
 #include <hdf5.h>
 

@@ -1,5 +1,5 @@
-// sim/run.cpp: running a scene (see mpsquake/run.hpp).
-#include "mpsquake/run.hpp"
+// sim/run.cpp: running a scene (see mpsquake/sim/run.hpp).
+#include "mpsquake/sim/run.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -12,8 +12,8 @@
 
 #include "mpsquake/diagnostics.hpp"
 #include "mpsquake/executor.hpp"
-#include "mpsquake/scenes.hpp"
-#include "mpsquake/solver.hpp"
+#include "mpsquake/sim/scenes.hpp"
+#include "mpsquake/sim/solver.hpp"
 #include "run_internal.hpp"
 
 #ifndef MPSQUAKE_REVISION

@@ -12,8 +12,8 @@
 #include <unistd.h>
 
 #include "mpsquake/executor.hpp"
-#include "mpsquake/failure_solver.hpp"
-#include "mpsquake/run.hpp"
+#include "mpsquake/sim/failure_solver.hpp"
+#include "mpsquake/sim/run.hpp"
 #include "run_internal.hpp"
 
 namespace mpsquake::detail {

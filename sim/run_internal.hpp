@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "mpsquake/run.hpp"
+#include "mpsquake/sim/run.hpp"
 
 namespace mpsquake::detail {
 

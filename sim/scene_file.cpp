@@ -13,7 +13,7 @@
 // scene: the top layer is the default material, and every lower layer, from
 // the top down, a rectangle reaching 1 m beyond the domain from below up to
 // the layer's top (the last region containing a point wins).
-#include "mpsquake/scene.hpp"
+#include "mpsquake/sim/scene.hpp"
 
 #include <algorithm>
 #include <charconv>

@@ -1,5 +1,5 @@
 // sim/scenes.cpp: the shared reference scenes.
-#include "mpsquake/scenes.hpp"
+#include "mpsquake/sim/scenes.hpp"
 
 namespace mpsquake {
 

@@ -1,5 +1,5 @@
 // sim/solver.cpp: the elastic step graph.
-#include "mpsquake/solver.hpp"
+#include "mpsquake/sim/solver.hpp"
 
 #include <stdexcept>
 #include <tbb/flow_graph.h>

@@ -4,9 +4,9 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "mpsquake/solver.hpp"
+#include "mpsquake/sim/solver.hpp"
 #include "mpsquake/timestep.hpp"
-#include "mpsquake/verification.hpp"
+#include "mpsquake/sim/verification.hpp"
 
 namespace mpsquake {
 

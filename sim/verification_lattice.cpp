@@ -7,7 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "mpsquake/verification.hpp"
+#include "mpsquake/sim/verification.hpp"
 
 namespace mpsquake {
 

@@ -22,7 +22,7 @@
 #include <filesystem>
 #include <string>
 
-#include "mpsquake/verification.hpp"
+#include "mpsquake/sim/verification.hpp"
 
 #ifndef MPSQUAKE_RESULTS_DIR
 #define MPSQUAKE_RESULTS_DIR "bench/results"

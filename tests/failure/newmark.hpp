@@ -48,7 +48,7 @@
 #include <string>
 #include <vector>
 
-#include "mpsquake/motion.hpp"
+#include "mpsquake/sim/motion.hpp"
 
 namespace mpsquake::newmark {
 

@@ -16,8 +16,8 @@
 #include <filesystem>
 #include <string>
 
-#include "mpsquake/run.hpp"
-#include "mpsquake/scene.hpp"
+#include "mpsquake/sim/run.hpp"
+#include "mpsquake/sim/scene.hpp"
 
 using namespace mpsquake;
 

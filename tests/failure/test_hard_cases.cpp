@@ -16,9 +16,9 @@
 
 #include "mpsquake/diagnostics.hpp"
 #include "mpsquake/executor.hpp"
-#include "mpsquake/failure_solver.hpp"
-#include "mpsquake/run.hpp"
-#include "mpsquake/scene.hpp"
+#include "mpsquake/sim/failure_solver.hpp"
+#include "mpsquake/sim/run.hpp"
+#include "mpsquake/sim/scene.hpp"
 #include "mpsquake/timestep.hpp"
 
 using namespace mpsquake;

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "mpsquake/motion.hpp"
+#include "mpsquake/sim/motion.hpp"
 #include "newmark.hpp"
 
 using namespace mpsquake;

@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "kt_common.hpp"
-#include "mpsquake/scenes.hpp"
+#include "mpsquake/sim/scenes.hpp"
 
 using namespace kt;
 

@@ -7,8 +7,8 @@
 #include <random>
 
 #include "mpsquake/diagnostics.hpp"
-#include "mpsquake/scenes.hpp"
-#include "mpsquake/solver.hpp"
+#include "mpsquake/sim/scenes.hpp"
+#include "mpsquake/sim/solver.hpp"
 
 using namespace mpsquake;
 

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "mpsquake/motion.hpp"
+#include "mpsquake/sim/motion.hpp"
 
 using namespace mpsquake;
 using Catch::Matchers::Contains;

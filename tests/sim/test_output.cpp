@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "mpsquake/output.hpp"
+#include "mpsquake/sim/output.hpp"
 
 namespace fs = std::filesystem;
 using namespace mpsquake;

@@ -11,8 +11,8 @@
 #include <cmath>
 #include <vector>
 
-#include "mpsquake/scene.hpp"
-#include "mpsquake/scenes.hpp"
+#include "mpsquake/sim/scene.hpp"
+#include "mpsquake/sim/scenes.hpp"
 
 using namespace mpsquake;
 

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "mpsquake/scene.hpp"
-#include "mpsquake/scenes.hpp"
+#include "mpsquake/sim/scene.hpp"
+#include "mpsquake/sim/scenes.hpp"
 
 using namespace mpsquake;
 using Catch::Matchers::Contains;

@@ -14,7 +14,7 @@
 #include <cstdio>
 
 #include "exact.hpp"
-#include "mpsquake/verification.hpp"
+#include "mpsquake/sim/verification.hpp"
 
 namespace vt {
 

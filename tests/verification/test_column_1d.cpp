@@ -19,8 +19,8 @@
 #include <cstdio>
 
 #include "column_exact.hpp"
-#include "mpsquake/run.hpp"
-#include "mpsquake/scenes.hpp"
+#include "mpsquake/sim/run.hpp"
+#include "mpsquake/sim/scenes.hpp"
 
 using namespace mpsquake;
 

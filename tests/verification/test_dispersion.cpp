@@ -8,7 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "mpsquake/verification.hpp"
+#include "mpsquake/sim/verification.hpp"
 
 using namespace mpsquake;
 

@@ -15,8 +15,8 @@
 
 #include "mpsquake/diagnostics.hpp"
 #include "mpsquake/executor.hpp"
-#include "mpsquake/run.hpp"
-#include "mpsquake/solver.hpp"
+#include "mpsquake/sim/run.hpp"
+#include "mpsquake/sim/solver.hpp"
 
 using namespace mpsquake;
 

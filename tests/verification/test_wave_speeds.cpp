@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "mpsquake/verification.hpp"
+#include "mpsquake/sim/verification.hpp"
 
 using namespace mpsquake;
 

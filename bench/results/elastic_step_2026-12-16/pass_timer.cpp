@@ -10,7 +10,7 @@
 #include <mpsquake/executor.hpp>
 #include <mpsquake/kernels.hpp>
 #include <mpsquake/model.hpp>
-#include <mpsquake/scenes.hpp>
+#include <mpsquake/sim/scenes.hpp>
 using namespace mpsquake;
 template <class Real> void perturb(model<Real>& m) {
   std::mt19937_64 rng(12345);

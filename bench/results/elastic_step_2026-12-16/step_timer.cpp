@@ -9,8 +9,8 @@
 #include <vector>
 #include <mpsquake/executor.hpp>
 #include <mpsquake/model.hpp>
-#include <mpsquake/scenes.hpp>
-#include <mpsquake/solver.hpp>
+#include <mpsquake/sim/scenes.hpp>
+#include <mpsquake/sim/solver.hpp>
 #include <mpsquake/timestep.hpp>
 using namespace mpsquake;
 template <class Real> void perturb(model<Real>& m) {

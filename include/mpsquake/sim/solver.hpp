@@ -1,4 +1,4 @@
-// mpsquake/solver.hpp: the time stepper of the simulation layer.
+// mpsquake/sim/solver.hpp: the time stepper of the simulation layer.
 //
 // One step is a fixed task graph, built once per solver (docs/step-graph.md):
 //
@@ -25,7 +25,7 @@
 #include "mpsquake/executor.hpp"
 #include "mpsquake/kernels.hpp"
 #include "mpsquake/model.hpp"
-#include "mpsquake/motion.hpp"
+#include "mpsquake/sim/motion.hpp"
 #include "mpsquake/timestep.hpp"
 
 namespace mpsquake {

@@ -1,4 +1,4 @@
-// mpsquake/motion.hpp: input motions (method spec, "Input motions").
+// mpsquake/sim/motion.hpp: input motions (method spec, "Input motions").
 //
 // An input motion is the incident wave of the viscous base (Eqs. 21-24) or
 // the horizontal motion of a shaking table (scene.container.table_x): its

@@ -1,4 +1,4 @@
-// mpsquake/scene.hpp: a scene as read from a TOML scene file (cases/*.toml).
+// mpsquake/sim/scene.hpp: a scene as read from a TOML scene file (cases/*.toml).
 //
 // load_scene reads and validates every field before anything runs: unknown
 // keys, missing fields, values out of range or in the wrong units are
@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "mpsquake/model.hpp"
-#include "mpsquake/motion.hpp"
+#include "mpsquake/sim/motion.hpp"
 
 namespace mpsquake {
 

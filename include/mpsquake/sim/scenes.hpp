@@ -1,8 +1,8 @@
-// mpsquake/scenes.hpp: the geometry and materials of the shared reference
+// mpsquake/sim/scenes.hpp: the geometry and materials of the shared reference
 // scenes (../shared/cases), as lattice specifications.
 #pragma once
 #include "mpsquake/model.hpp"
-#include "mpsquake/scene.hpp"
+#include "mpsquake/sim/scene.hpp"
 
 namespace mpsquake {
 

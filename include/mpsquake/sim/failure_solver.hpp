@@ -1,4 +1,4 @@
-// mpsquake/failure_solver.hpp: the time stepper of a scene with failure.
+// mpsquake/sim/failure_solver.hpp: the time stepper of a scene with failure.
 //
 // One step runs these nodes, each a parallel loop over particle blocks
 // through the executor; with a tbb_executor they are a oneTBB flow graph
@@ -42,7 +42,7 @@
 #include "mpsquake/executor.hpp"
 #include "mpsquake/failure.hpp"
 #include "mpsquake/model.hpp"
-#include "mpsquake/motion.hpp"
+#include "mpsquake/sim/motion.hpp"
 #include "mpsquake/timestep.hpp"
 
 namespace mpsquake {

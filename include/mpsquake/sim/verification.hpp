@@ -1,4 +1,4 @@
-// mpsquake/verification.hpp: small scenes with exact answers, shared by the
+// mpsquake/sim/verification.hpp: small scenes with exact answers, shared by the
 // tests, the benchmarks and the `mpsquake waves` job.
 #pragma once
 #include <string>

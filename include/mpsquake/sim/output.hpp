@@ -1,4 +1,4 @@
-// mpsquake/output.hpp: the result files of `mpsquake run` (sim/output.cpp).
+// mpsquake/sim/output.hpp: the result files of `mpsquake run` (sim/output.cpp).
 //
 // Into the output directory:
 //   receivers.csv  header t,<name>_ax,<name>_ay,... in the scene's receiver

@@ -1,4 +1,4 @@
-// mpsquake/run.hpp: running a scene (the core of `mpsquake run`).
+// mpsquake/sim/run.hpp: running a scene (the core of `mpsquake run`).
 //
 // run_scene builds the lattice of a scene, its damping and base boundary,
 // estimates the stable step, and steps to scene.duration, sampling the
@@ -16,8 +16,8 @@
 
 #include "mpsquake/kernels.hpp"
 #include "mpsquake/model.hpp"
-#include "mpsquake/output.hpp"
-#include "mpsquake/scene.hpp"
+#include "mpsquake/sim/output.hpp"
+#include "mpsquake/sim/scene.hpp"
 #include "mpsquake/timestep.hpp"
 
 namespace mpsquake {
