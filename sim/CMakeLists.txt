@@ -4,9 +4,9 @@ find_package(tomlplusplus REQUIRED)
 enable_language(C)  # FindHDF5 probes with a C compiler
 find_package(HDF5 REQUIRED COMPONENTS C)
 
-add_library(mpsquake_sim solver.cpp failure_solver.cpp run_failure.cpp verification.cpp scenes.cpp verification_lattice.cpp
+add_library(mpsquake_sim solver.cpp failure_solver.cpp verification.cpp scenes.cpp verification_lattice.cpp
             verification_rayleigh.cpp verification_cantilever.cpp
-            motion.cpp scene_file.cpp output.cpp run.cpp)
+            motion.cpp scene_file.cpp output.cpp run.cpp scene_body.cpp simulation.cpp)
 add_library(mpsquake::sim ALIAS mpsquake_sim)
 mpsquake_target_defaults(mpsquake_sim)
 target_link_libraries(mpsquake_sim PUBLIC mpsquake_kernels

@@ -809,7 +809,7 @@ double failure_solver<Real>::kinetic_energy() const {
 template <class Real>
 double failure_solver<Real>::relax(double alpha, double min_time, double max_time,
                                    double tolerance,
-                                   const std::function<void(double, double)>& progress) {
+                                   const std::function<bool(double, double)>& progress) {
   const std::size_t S = m_.stride;
   const bool was_damped = m_.damped();
   avector<Real> alpha_keep, beta_keep;
@@ -841,7 +841,7 @@ double failure_solver<Real>::relax(double alpha, double min_time, double max_tim
       if (real_[i] && !fixed_[i])
         work += double(mass_[i]) * (gx_ * double(sv.ux[i]) + gy_ * double(sv.uy[i]));
     ratio = work > 0 ? kinetic_energy() / work : 1.0;
-    if (progress) progress(time_ - t0, ratio);
+    if (progress && !progress(time_ - t0, ratio)) break;  // stopped by the caller
     // below the tolerance for 8 checks in a row (256 steps): not the one
     // instant at which an oscillation passes through rest
     below = ratio < tolerance ? below + 1 : 0;

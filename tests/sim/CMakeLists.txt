@@ -1,6 +1,6 @@
 # Simulation-layer tests: input motions, scene files, result files, the
 # mpsquake program (label "unit" for the fast ones).
-foreach(_t motion scene_file output scene_cases)
+foreach(_t motion scene_file output scene_cases simulation)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_${_t}.cpp)
     mpsquake_add_test(NAME sim_${_t} LABELS unit SOURCES test_${_t}.cpp TIMEOUT 120)
   endif()
@@ -14,6 +14,8 @@ if(TARGET sim_output)
   target_compile_definitions(sim_output PRIVATE ${HDF5_C_DEFINITIONS})
 endif()
 
-if(TARGET sim_scene_cases)
-  target_compile_definitions(sim_scene_cases PRIVATE MPSQUAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endif()
+foreach(_t sim_scene_cases sim_simulation)
+  if(TARGET ${_t})
+    target_compile_definitions(${_t} PRIVATE MPSQUAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
+endforeach()

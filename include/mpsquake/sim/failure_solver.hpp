@@ -156,9 +156,10 @@ class failure_solver {
   /// checks in a row, after at least `min_time`), or `max_time`; then zero
   /// velocities, t = 0. The frame motion is held off during it.
   /// Returns the simulated time it took. `progress` (may be empty) is
-  /// called at each check with (t, kinetic / work).
+  /// called at each check with (t, kinetic / work) and returns false to
+  /// stop the stage there (the state is then left as it is, not at rest).
   double relax(double alpha, double min_time, double max_time, double tolerance,
-               const std::function<void(double, double)>& progress = {});
+               const std::function<bool(double, double)>& progress = {});
 
   void step(std::size_t count = 1);
   double time() const noexcept { return time_; }

@@ -29,10 +29,6 @@ struct run_options {
   bool progress = false;                 ///< progress lines on stderr
   double progress_interval = 2.0;        ///< wall seconds between progress lines
   const std::atomic<bool>* stop = nullptr;  ///< when set (e.g. by a signal), stop after the step
-  /// Storage: false (the default) the scene's lattice.order (row order
-  /// unless the scene says otherwise: the fastest measured); true tiles of
-  /// default_tile_w x default_tile_h for open scenes (periodic ones untiled).
-  bool tiled = false;
   /// Scenes with failure only, for testing the instability handling: the
   /// time step is multiplied by this after the stable-step check (1: off).
   double unchecked_dt_scale = 1.0;
