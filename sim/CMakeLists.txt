@@ -6,7 +6,11 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 
 add_library(mpsquake_sim solver.cpp failure_solver.cpp verification.cpp scenes.cpp verification_lattice.cpp
             verification_rayleigh.cpp verification_cantilever.cpp
-            motion.cpp scene_file.cpp output.cpp run.cpp scene_body.cpp simulation.cpp)
+            motion.cpp scene_file.cpp scene/toml_reader.cpp scene/overrides.cpp
+            scene/geometry_checks.cpp scene/read_lattice.cpp scene/read_materials.cpp
+            scene/read_geometry.cpp scene/read_failure.cpp scene/read_base.cpp
+            scene/read_motion.cpp scene/read_run.cpp
+            output.cpp run.cpp scene_body.cpp simulation.cpp)
 add_library(mpsquake::sim ALIAS mpsquake_sim)
 mpsquake_target_defaults(mpsquake_sim)
 target_link_libraries(mpsquake_sim PUBLIC mpsquake_kernels

@@ -1,0 +1,79 @@
+// sim/scene/read_run.cpp: [[receivers]] (the points recorded), [run] (how
+// long, what fraction of the stable step) and [output] (how often).
+#include <set>
+
+#include "sections.hpp"
+
+namespace mpsquake::scene_io {
+namespace {
+
+/// The name in quotes with its line breaks shown as \n, \r (a message is one line).
+std::string shown(const std::string& name) {
+  std::string o;
+  for (char ch : in_quotes(name)) {
+    if (ch == '\n')
+      o += "\\n";
+    else if (ch == '\r')
+      o += "\\r";
+    else
+      o += ch;
+  }
+  return o;
+}
+
+}  // namespace
+
+void read_receivers(const table_in& root, scene& sc) {
+  const ctx& c = root.context();
+  const lattice_spec& s = sc.lattice;
+  const auto rt = root.opt_tables("receivers", "an array of receiver tables ([[receivers]])");
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < rt.size(); ++i) {
+    const table_in r(c, *rt[i], elem("receivers", i), "a receiver", {"name", "x", "y"});
+    receiver_spec rs;
+    rs.name = r.string("name", "a receiver name (string)");
+    if (rs.name.empty()) r.bad("name", "a non-empty receiver name", "\"\"");
+    // the name heads the receiver's columns of receivers.csv (sim/output.cpp)
+    if (rs.name.find_first_of(",\"\r\n") != std::string::npos)
+      r.bad("name",
+            "a receiver name without a comma, quote or line break (it heads CSV columns)",
+            shown(rs.name));
+    if (!seen.insert(rs.name).second)
+      r.bad("name", "a receiver name not used before", in_quotes(rs.name));
+    rs.x = r.number("x", "a coordinate (number, m)");
+    rs.y = r.number("y", "a coordinate (number, m)");
+    if (!s.domain.contains({rs.x, rs.y}))
+      r.bad("x", "a receiver inside the domain or on its boundary",
+            in_quotes(rs.name) + " at (" + num(rs.x) + ", " + num(rs.y) + ")");
+    sc.receivers.push_back(std::move(rs));
+  }
+}
+
+void read_run(const table_in& root, scene& sc) {
+  const table_in run(root.context(), root.table("run", "a [run] table"), "run", "[run]",
+                     {"duration_s", "dt_factor"});
+  sc.duration = run.number("duration_s", "a simulated time (number, s)");
+  if (!(sc.duration > 0)) run.bad("duration_s", "a simulated time > 0 s", num(sc.duration));
+  sc.dt_factor =
+      run.opt_number("dt_factor", "a fraction of the stable time step (number)").value_or(0.9);
+  if (!(sc.dt_factor > 0 && sc.dt_factor <= 1))
+    run.bad("dt_factor", "a fraction of the stable time step 0 < dt_factor <= 1",
+            num(sc.dt_factor));
+}
+
+void read_output(const table_in& root, scene& sc) {
+  const table_in out(root.context(), root.table("output", "an [output] table"), "output",
+                     "[output]", {"sample_dt_s", "snapshot_dt_s"});
+  sc.sample_dt = out.number("sample_dt_s", "a receiver sampling interval (number, s)");
+  if (!(sc.sample_dt > 0 && sc.sample_dt <= sc.duration))
+    out.bad("sample_dt_s",
+            "a sampling interval 0 < dt <= run.duration_s = " + num(sc.duration) + " s",
+            num(sc.sample_dt));
+  sc.snapshot_dt = out.opt_number("snapshot_dt_s", "a snapshot interval (number, s)").value_or(0.0);
+  if (!(sc.snapshot_dt >= 0 && sc.snapshot_dt <= sc.duration))
+    out.bad("snapshot_dt_s",
+            "a snapshot interval 0 <= dt <= run.duration_s = " + num(sc.duration) + " s (0: none)",
+            num(sc.snapshot_dt));
+}
+
+}  // namespace mpsquake::scene_io
