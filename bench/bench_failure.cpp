@@ -213,7 +213,7 @@ const char* order_name(particle_order o) { return o == particle_order::rows ? "r
 
 void BM_Elastic(benchmark::State& st, block_size b, bool lattice, unsigned threads, particle_order o) {
   model<double> m = cached_body(lattice ? body_kind::small_lattice : body_kind::small_general, b, o);
-  elastic_solver<double> sol(m, block_dt(), block_limit(), exec(threads), {best_isa(), grain, true});
+  elastic_solver<double> sol(m, block_dt(), block_limit(), exec(threads), {best_isa(), grain});
   sol.step(2);
   const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : st) {
@@ -364,7 +364,7 @@ const dt_estimate& centrifuge_limit() {
 void BM_CentrifugeElastic(benchmark::State& st, unsigned threads) {
   model<double> m = centrifuge().m;
   elastic_solver<double> sol(m, 0.5 * centrifuge_limit().dt_limit, centrifuge_limit(), exec(threads),
-                             {best_isa(), grain, true});
+                             {best_isa(), grain});
   sol.step(2);
   const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : st) {

@@ -1,25 +1,19 @@
 // bench/bench_kernels.cpp: throughput of the elastic kernels, of the full
-// elastic step, of the STREAM triad, and of the half-list alternatives, on
-// the wave-slope lattice (mpsquake::wave_slope_spec(2): D = 2 m, re = 2.1 D).
+// elastic step and of the STREAM triad, on the wave-slope lattice
+// (mpsquake::wave_slope_spec(2): D = 2 m, re = 2.1 D).
 //
 // Benchmarks (names are stable; run_benchmarks.sh and summarize.py key on them):
 //   BM_StreamTriad/<threads>                      a[i] = b[i] + s c[i], 3 x 256 MiB
 //   BM_Kernel/<kernel>/<real>/<isa>/<threads>     one pass over all particles
-//       kernel: pressure_pass, force_pass, integrate_pass, force_integrate_pass
+//       kernel: pressure_pass, force_pass, integrate_pass, bond_pass,
+//       pressure_force_integrate_pass
 //   BM_ElasticStep/<real>/<threads>               elastic_solver::step() (best isa)
 //   BM_ElasticStepNoGraph/double/<threads>        the same without the flow graph (diagnostic)
 //   BM_SceneStep/<elastic|boundary|damping|both>/<real>/<threads>
 //                                                 the wave-slope step with the viscous base
 //       (2E Ricker input) and/or the Table-1 Rayleigh damping: what each costs per step
-//   BM_ElasticStepLayout/<storage>/double/<threads>  the step on general / lattice / tiled storage
-//   BM_AltStep/<colour|worker_buffers|worker_buffers_lattice>/double/<threads>
-//                                                 half-list prototypes (bench/alt)
-//   BM_FusedStep/<variant>/double/<threads>       full-list step with the kinematics
-//       evaluated once per step (bench/alt/fused.hpp); variant: fused, fused_kn,
-//       fused_i32, fused_packed, fused_packed_kn
-//   BM_LayoutStep/<variant>/double/<threads>      the library's step with another neighbour
-//       table layout (bench/alt/layout.hpp): slot_major (= library, control),
-//       prefetch<d>, blocked, blocked_fused[_kn][_packed][_recip]
+//   BM_ElasticStepLayout/<storage>/double/<threads>  the step on the general / lattice
+//       layout, in row or Morton order
 //   BM_L3Triad/<threads>                          the triad on 3 x 8 MiB (cache-resident:
 //       the bandwidth the kernels' own working set can get)
 //
@@ -39,8 +33,11 @@
 //                          count, measured at start-up (printed and in the JSON context)
 //
 // Self-check (before the benchmarks; --skip_selfcheck to skip): library SIMD vs
-// scalar, library 1 vs 2 threads (bitwise), and the alternatives against the
-// library kernels (equal to round-off) plus their determinism.
+// scalar (bitwise), library 1 vs 2 threads (bitwise), and the solver's
+// two-sweep step against the public passes pressure + force + integrate (to
+// round-off). The step designs that lost (the half-list, fused and layout
+// prototypes of the former bench/alt, the tiled storage, the slot-major
+// table) and their figures: bench/README.md, "Variants that lost".
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -65,10 +62,6 @@
 #include <mpsquake/sim/solver.hpp>
 #include <mpsquake/timestep.hpp>
 
-#include "alt/fused.hpp"
-#include "alt/layout.hpp"
-#include "alt/halflist.hpp"
-
 using namespace mpsquake;
 
 namespace {
@@ -89,7 +82,6 @@ void perturb(model<Real>& m) {
   std::mt19937_64 rng(12345);
   std::uniform_real_distribution<double> u(-1, 1);
   for (std::size_t i = 0; i < m.n; ++i) {
-    if (m.is_hole(i)) continue;  // tiled models: holes stay inert
     m.set_displacement(i, 1e-5 * u(rng), 1e-5 * u(rng), 1e-5 * u(rng));
     m.vx[i] = Real(1e-2 * u(rng));
     m.vy[i] = Real(1e-2 * u(rng));
@@ -97,22 +89,10 @@ void perturb(model<Real>& m) {
   }
 }
 
-// The kernel and prototype benchmarks run on the plain (untiled) storage, so
-// that every slot is a real bond or a padding slot and bytes/bond is exact;
-// the elastic step runs on the scene as shipped (tiled, see scenes.hpp).
+// The wave-slope lattice as the scene stores it (row order, lattice layout),
+// with the small random state.
 template <class Real>
 const model<Real>& base_model() {
-  static const model<Real> m = [] {
-    lattice_spec s = wave_slope_spec(2);
-    s.tile_w = s.tile_h = 0;
-    model<Real> b = build_lattice<Real>(s);
-    perturb(b);
-    return b;
-  }();
-  return m;
-}
-template <class Real>
-const model<Real>& scene_model() {
   static const model<Real> m = [] {
     model<Real> b = build_lattice<Real>(wave_slope_spec(2));
     perturb(b);
@@ -121,36 +101,25 @@ const model<Real>& scene_model() {
   return m;
 }
 
-// The same scene in the library's other storage options (BM_ElasticStepLayout):
-// general layout (per-slot r0 arrays), lattice layout (the default of
-// wave_slope_spec), tiled storage with holes (tile_w x tile_h sites).
-// Each in the blocked neighbour table (the default, lattice_spec::block =
-// max_lanes) and, with the suffix _slotmajor, slot-major (block = 0). The
-// untiled ones in row order (the default, lattice_spec::order) and, with the
-// suffix _morton, in the Morton order of cells of re.
+// The same scene in the library's storage options (BM_ElasticStepLayout):
+// general layout (per-slot r0 arrays) and lattice layout (the default of
+// wave_slope_spec), each in row order (the default, lattice_spec::order)
+// and, with the suffix _morton, in the Morton order of cells of re.
 struct storage_variant {
   const char* name;
   bool lattice;
-  int tile_w, tile_h;
-  std::size_t block = max_lanes;
   particle_order order = particle_order::rows;
 };
 const storage_variant storage_variants[] = {
-    {"general", false, 0, 0},     {"lattice", true, 0, 0},       {"tiled16x8", true, 16, 8},
-    {"tiled16x16", true, 16, 16}, {"tiled32x16", true, 32, 16}, {"tiled64x16", true, 64, 16},
-    {"tiled64x4", true, 64, 4},   {"tiled128x8", true, 128, 8},
-    {"general_slotmajor", false, 0, 0, 0}, {"lattice_slotmajor", true, 0, 0, 0},
-    {"tiled64x16_slotmajor", true, 64, 16, 0},
-    {"general_morton", false, 0, 0, max_lanes, particle_order::morton},
-    {"lattice_morton", true, 0, 0, max_lanes, particle_order::morton},
+    {"general", false},
+    {"lattice", true},
+    {"general_morton", false, particle_order::morton},
+    {"lattice_morton", true, particle_order::morton},
 };
 template <class Real>
 model<Real> storage_model(const storage_variant& v) {
   lattice_spec s = wave_slope_spec(2);
   s.lattice_layout = v.lattice;
-  s.tile_w = v.tile_w;
-  s.tile_h = v.tile_h;
-  s.block = v.block;
   s.order = v.order;
   model<Real> m = build_lattice<Real>(s);
   perturb(m);
@@ -170,30 +139,27 @@ double step_dt() { return 0.5 * dt_limit().dt_limit; }
 //   slot tables, streamed once per pass, per particle:
 //     general layout  T = K (Si + 3 Sr)   (j, r0x, r0y, inv_r0 per slot)
 //     lattice layout  T = K Si            (j only; r0 is a per-direction constant)
-//     tiled models add Sr (present) + 4 K / 16 (the run table) per particle
+//     plus 4 K / 16 for the run table (neighbour_view::runs)
 //   pressure_pass         S [T +  6 Sr]   reads ux uy qs qc lam, writes p
 //   force_pass            S [T +  9 Sr]   reads ux uy qs qc mu p, writes fx fy tq
 //   integrate_pass        S [    19 Sr]   reads fx fy tq vx vy om inv_m inv_i ux uy th,
-//                                          writes vx vy om ux uy th qs qc
-//   force_integrate_pass  S [T + 20 Sr]   reads ux uy qs qc mu p vx vy om inv_m inv_i th,
 //                                          writes vx vy om ux uy th qs qc
 //   bond_pass             S [T + 10 Sr]   reads ux uy qs qc mu lam, writes p fx fy tq
 //   pressure_force_integrate_pass
 //                         S [T + 23 Sr]   reads ux uy p fx fy tq vx vy om inv_m inv_i th,
 //                                          writes fx fy tq vx vy om ux uy th qs qc
 //   elastic step (library, two sweeps)  bond_pass + pressure_force_integrate_pass
-// Neighbour values fetched by the gathers are counted as cache hits (the
-// Morton order keeps a batch's neighbours within a few cache lines of the
-// streamed arrays), and stores are counted once (no write-allocate), as in
+// Neighbour values fetched by the gathers or loaded as runs are counted as
+// cache hits (the row order keeps a batch's neighbours within a few cache
+// lines of the streamed arrays), and stores are counted once (no write-allocate), as in
 // STREAM's own byte count (triad: 24 bytes per element). Divide by
 // bond_count() for bytes per bond.
-enum class kern { pressure, force, integrate, force_integrate, bond, pressure_force_integrate };
+enum class kern { pressure, force, integrate, bond, pressure_force_integrate };
 const char* kern_name(kern k) {
   switch (k) {
     case kern::pressure: return "pressure_pass";
     case kern::force: return "force_pass";
     case kern::integrate: return "integrate_pass";
-    case kern::force_integrate: return "force_integrate_pass";
     case kern::bond: return "bond_pass";
     case kern::pressure_force_integrate: return "pressure_force_integrate_pass";
   }
@@ -205,13 +171,11 @@ double pass_bytes(kern k, const model<Real>& m) {
   const double Sr = sizeof(Real), Si = sizeof(index_t<Real>), K = m.slots, S = double(m.stride);
   const auto nv = m.neighbours();
   double slot = nv.lattice_r0x ? K * Si : K * (Si + 3 * Sr);
-  if (nv.present) slot += Sr;
   if (nv.runs) slot += 4 * K / double(max_lanes);
   switch (k) {
     case kern::pressure: return S * (slot + 6 * Sr);
     case kern::force: return S * (slot + 9 * Sr);
     case kern::integrate: return S * 19 * Sr;
-    case kern::force_integrate: return S * (slot + 20 * Sr);
     case kern::bond: return S * (slot + 10 * Sr);
     case kern::pressure_force_integrate: return S * (slot + 23 * Sr);
   }
@@ -359,11 +323,6 @@ void BM_Kernel(benchmark::State& st, kern k, isa which, unsigned threads) {
       case kern::integrate:
         ex.parallel_for(m.stride, grain, [&](std::size_t b, std::size_t e) { integrate_pass<Real>(which, mv, sv, fv, vv, out, sp, b, e); });
         break;
-      case kern::force_integrate:
-        ex.parallel_for(m.stride, grain, [&](std::size_t b, std::size_t e) {
-          force_integrate_pass<Real>(which, nv, mv, sv, pc, p, vv, out, sp, nostore, b, e);
-        });
-        break;
       case kern::bond:
         ex.parallel_for(m.stride, grain, [&](std::size_t b, std::size_t e) { bond_pass<Real>(which, nv, mv, sv, pc, p, fv, b, e); });
         break;
@@ -399,8 +358,8 @@ void BM_Kernel(benchmark::State& st, kern k, isa which, unsigned threads) {
 
 template <class Real>
 void BM_ElasticStep(benchmark::State& st, unsigned threads) {
-  model<Real> m = scene_model<Real>();
-  elastic_solver<Real> sol(m, step_dt(), dt_limit(), exec(threads), {best_isa(), grain, false});
+  model<Real> m = base_model<Real>();
+  elastic_solver<Real> sol(m, step_dt(), dt_limit(), exec(threads), {best_isa(), grain});
   sol.step(2);
   const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : st) {
@@ -423,7 +382,7 @@ void BM_ElasticStep(benchmark::State& st, unsigned threads) {
 // what differs.
 template <class Real>
 void BM_SceneStep(benchmark::State& st, bool boundary, bool damping, unsigned threads) {
-  model<Real> m = scene_model<Real>();
+  model<Real> m = base_model<Real>();
   if (damping) {
     const double h[3] = {0.07, 0.03, 0.03};
     for (std::size_t k = 0; k < 3; ++k) m.materials[k].damping = h[k];
@@ -441,7 +400,7 @@ void BM_SceneStep(benchmark::State& st, bool boundary, bool damping, unsigned th
     b.input_y = r;
     vb.push_back(std::move(b));
   }
-  elastic_solver<Real> sol(m, 0.2 * step_dt(), dt_limit(), exec(threads), {best_isa(), grain, false},
+  elastic_solver<Real> sol(m, 0.2 * step_dt(), dt_limit(), exec(threads), {best_isa(), grain},
                            std::move(vb));
   sol.step(2);
   const auto t0 = std::chrono::steady_clock::now();
@@ -473,7 +432,7 @@ class forwarding_executor final : public executor {
 void BM_ElasticStepNoGraph(benchmark::State& st, unsigned threads) {
   model<double> m = base_model<double>();
   forwarding_executor fx(exec(threads));
-  elastic_solver<double> sol(m, step_dt(), dt_limit(), fx, {best_isa(), grain, true});
+  elastic_solver<double> sol(m, step_dt(), dt_limit(), fx, {best_isa(), grain});
   sol.step(2);
   const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : st) {
@@ -487,10 +446,10 @@ void BM_ElasticStepNoGraph(benchmark::State& st, unsigned threads) {
   st.SetLabel(std::string(isa_name(best_isa())) + ", no flow graph");
 }
 
-// Same step on the library's other storage options (real particles counted).
+// Same step on the library's storage options.
 void BM_ElasticStepLayout(benchmark::State& st, storage_variant v, unsigned threads) {
   model<double> m = storage_model<double>(v);
-  elastic_solver<double> sol(m, step_dt(), dt_limit(), exec(threads), {best_isa(), grain, true});
+  elastic_solver<double> sol(m, step_dt(), dt_limit(), exec(threads), {best_isa(), grain});
   sol.step(2);
   const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : st) {
@@ -504,107 +463,7 @@ void BM_ElasticStepLayout(benchmark::State& st, storage_variant v, unsigned thre
   st.counters["bonds_per_second"] = (bonds * it) / sec;
   add_traffic_counters(st, step_bytes(m), bonds, sec);
   add_stream_fraction(st, step_bytes(m), threads, sec);
-  st.SetLabel(std::string(isa_name(best_isa())) + ", " + std::to_string(m.particles()) + " particles, " +
-              std::to_string(m.holes) + " holes");
-}
-
-// ------------------------------------------------------------ alternatives
-
-void BM_AltStep(benchmark::State& st, mpsbench::alt_kind kind, unsigned threads) {
-  model<double> m = base_model<double>();
-  m.set_block(0);  // the prototypes read the slot-major table (k * stride + i)
-  mpsbench::alt_solver sol(m, step_dt(), kind, threads, exec(threads), best_isa());
-  sol.step();
-  sol.step();
-  const auto t0 = std::chrono::steady_clock::now();
-  for (auto _ : st) {
-    sol.step();
-    benchmark::ClobberMemory();
-  }
-  const double sec = seconds_since(t0);
-  const double it = double(st.iterations());
-  const double bonds = double(m.bond_count());
-  st.counters["particle_steps_per_second"] = (double(m.particles()) * it) / sec;
-  st.counters["bonds_per_second"] = (bonds * it) / sec;
-  const auto& s = sol.stats();
-  if (kind == mpsbench::alt_kind::colour)
-    st.SetLabel(std::string(isa_name(best_isa())) + ", " + std::to_string(s.colours) + " colours");
-  else
-    st.SetLabel(std::string(isa_name(best_isa())) + ", " + std::to_string(s.half_slots) +
-                " half slots, " + std::to_string(s.conflict_groups) + "/" + std::to_string(s.groups) +
-                " conflict groups, " + std::to_string(threads) + " parts");
-}
-
-// ------------------------------------------------------- fused prototype
-
-struct fused_variant {
-  const char* name;
-  mpsbench::fused_options opt;
-};
-const fused_variant fused_variants[] = {
-    {"fused", {false, false, false}},
-    {"fused_kn", {true, false, false}},
-    {"fused_i32", {false, false, true}},
-    {"fused_packed", {false, true, true}},
-    {"fused_packed_kn", {true, true, true}},
-};
-
-void BM_FusedStep(benchmark::State& st, fused_variant fv, unsigned threads) {
-  model<double> m = base_model<double>();
-  m.set_block(0);  // the prototypes read the slot-major table (k * stride + i)
-  mpsbench::fused_solver sol(m, step_dt(), exec(threads), best_isa(), fv.opt);
-  sol.step();
-  sol.step();
-  const auto t0 = std::chrono::steady_clock::now();
-  for (auto _ : st) {
-    sol.step();
-    benchmark::ClobberMemory();
-  }
-  const double sec = seconds_since(t0);
-  const double it = double(st.iterations());
-  const double bonds = double(m.bond_count());
-  st.counters["particle_steps_per_second"] = (double(m.particles()) * it) / sec;
-  st.counters["bonds_per_second"] = (bonds * it) / sec;
-  st.SetLabel(std::string(isa_name(best_isa())));
-}
-
-// ------------------------------------------------------- layout prototype
-
-struct layout_variant {
-  const char* name;
-  mpsbench::layout_options opt;
-};
-const layout_variant layout_variants[] = {
-    {"slot_major", {false, 0, false}},
-    {"prefetch2", {false, 2, false}},
-    {"prefetch4", {false, 4, false}},
-    {"prefetch8", {false, 8, false}},
-    {"blocked", {true, 0, false}},
-    {"blocked_fused_kn", {true, 0, true, true, false, false}},
-    {"blocked_fused_kn_recip", {true, 0, true, true, false, true}},
-    {"blocked_fused_recip", {true, 0, true, false, false, true}},
-    {"blocked_fused_kn_packed", {true, 0, true, true, true, false}},
-    {"blocked_fused_kn_packed_recip", {true, 0, true, true, true, true}},
-    {"blocked_fused_packed_recip", {true, 0, true, false, true, true}},
-};
-
-void BM_LayoutStep(benchmark::State& st, layout_variant lv, unsigned threads) {
-  model<double> m = base_model<double>();
-  m.set_block(0);  // the prototypes read the slot-major table (k * stride + i)
-  mpsbench::layout_solver sol(m, step_dt(), exec(threads), best_isa(), lv.opt);
-  sol.step();
-  sol.step();
-  const auto t0 = std::chrono::steady_clock::now();
-  for (auto _ : st) {
-    sol.step();
-    benchmark::ClobberMemory();
-  }
-  const double sec = seconds_since(t0);
-  const double it = double(st.iterations());
-  const double bonds = double(m.bond_count());
-  st.counters["particle_steps_per_second"] = (double(m.particles()) * it) / sec;
-  st.counters["bonds_per_second"] = (bonds * it) / sec;
-  st.SetLabel(std::string(isa_name(best_isa())));
+  st.SetLabel(std::string(isa_name(best_isa())) + ", " + std::to_string(m.particles()) + " particles");
 }
 
 // -------------------------------------------------------------- self-check
@@ -635,22 +494,21 @@ void library_eval(model<Real>& m, isa which, executor& ex) {
   ex.parallel_for(m.stride, grain, [&](std::size_t b, std::size_t e) { force_pass<Real>(which, nv, mv, sv, pc, p, fv, b, e); });
 }
 
-// The library's original step from its public passes (pressure_pass, then
-// force_integrate_pass): the bitwise reference of the layout-only prototypes.
-void library_old_steps(model<double>& m, std::size_t n, executor& ex) {
+// The step from the public passes pressure_pass, force_pass, integrate_pass
+// (three evaluations of the bond kinematics): the solver's two-sweep step
+// sums in another order, so it agrees to round-off.
+void library_pass_steps(model<double>& m, std::size_t n, executor& ex) {
   const isa which = best_isa();
   const step_params<double> sp{step_dt()};
   for (std::size_t k = 0; k < n; ++k) {
-    const auto nv = m.neighbours();
+    library_eval(m, which, ex);
     const auto mv = m.material_data();
     const auto sv = m.state();
-    const auto pc = m.coeffs();
+    const auto fv = m.forces();
     const auto vv = m.velocities();
     const auto out = m.next_state();
-    double* p = m.p.data();
-    ex.parallel_for(m.stride, grain, [&](std::size_t b, std::size_t e) { pressure_pass<double>(which, nv, mv, sv, pc, p, b, e); });
     ex.parallel_for(m.stride, grain, [&](std::size_t b, std::size_t e) {
-      force_integrate_pass<double>(which, nv, mv, sv, pc, p, vv, out, sp, force_view<double>{}, b, e);
+      integrate_pass<double>(which, mv, sv, fv, vv, out, sp, b, e);
     });
     m.swap_state();
   }
@@ -690,130 +548,21 @@ bool self_check() {
   const std::size_t nsteps = 50;
   model<double> lib1 = base, lib2 = base;
   {
-    elastic_solver<double> s1(lib1, step_dt(), dt_limit(), exec(1), {best_isa(), grain, false});
-    elastic_solver<double> s2(lib2, step_dt(), dt_limit(), exec(2), {best_isa(), grain, false});
+    elastic_solver<double> s1(lib1, step_dt(), dt_limit(), exec(1), {best_isa(), grain});
+    elastic_solver<double> s2(lib2, step_dt(), dt_limit(), exec(2), {best_isa(), grain});
     s1.step(nsteps);
     s2.step(nsteps);
     same("library step x50: 1 vs 2 threads", state_hash(lib1) == state_hash(lib2), true);
   }
   model<double> old1 = base;  // the three-evaluation step of the public passes
-  library_old_steps(old1, nsteps, exec(2));
+  library_pass_steps(old1, nsteps, exec(2));
   {
     double du = 0;
     for (std::size_t i = 0; i < base.n; ++i)
       du = std::max({du, std::abs(old1.ux[old1.cur][i] - lib1.ux[lib1.cur][i]),
                      std::abs(old1.uy[old1.cur][i] - lib1.uy[lib1.cur][i])});
-    report("library solver step x50 vs pressure+force_integrate passes: max |du| / max |u|", du / max_abs(lib1.ux[lib1.cur], lib1.n), 1e-10);
-  }
-  for (const layout_variant& lv : layout_variants) {
-    if (!mpsbench::layout_solver::supported(best_isa(), lv.opt)) continue;
-    const std::string nm = lv.name;
-    model<double> r = base;
-    library_eval(r, best_isa(), exec(1));
-    model<double> m = base;
-    mpsbench::layout_solver a(m, step_dt(), exec(2), best_isa(), lv.opt);
-    a.evaluate();
-    const double tol = lv.opt.fused ? 1e-12 : 0.0;
-    report((nm + " vs library: pressure").c_str(), max_rel_diff(r.p, m.p, m.n), tol);
-    report((nm + " vs library: force fx, fy, torque").c_str(),
-           std::max({max_rel_diff(r.fx, m.fx, m.n), max_rel_diff(r.fy, m.fy, m.n), max_rel_diff(r.tq, m.tq, m.n)}),
-           tol);
-    model<double> f1 = base, f2 = base;
-    {
-      mpsbench::layout_solver s1(f1, step_dt(), exec(1), best_isa(), lv.opt);
-      mpsbench::layout_solver s2(f2, step_dt(), exec(2), best_isa(), lv.opt);
-      for (std::size_t k = 0; k < nsteps; ++k) {
-        s1.step();
-        s2.step();
-      }
-    }
-    same((nm + " step x50: 1 vs 2 threads").c_str(), state_hash(f1) == state_hash(f2), true);
-    if (lv.opt.fused) {
-      double du = 0;
-      for (std::size_t i = 0; i < base.n; ++i)
-        du = std::max({du, std::abs(f2.ux[f2.cur][i] - lib1.ux[lib1.cur][i]),
-                       std::abs(f2.uy[f2.cur][i] - lib1.uy[lib1.cur][i])});
-      report((nm + " step x50 vs library: max |du| / max |u|").c_str(), du / max_abs(lib1.ux[lib1.cur], lib1.n), 1e-10);
-    } else {
-      same((nm + " step x50 vs library pressure+force_integrate passes").c_str(), state_hash(f2) == state_hash(old1), true);
-    }
-  }
-  for (const fused_variant& fv : fused_variants) {
-    if (!mpsbench::fused_solver::supported(best_isa(), fv.opt)) continue;
-    const std::string nm = fv.name;
-    model<double> r = base;
-    library_eval(r, best_isa(), exec(1));
-    model<double> m = base;
-    mpsbench::fused_solver a(m, step_dt(), exec(2), best_isa(), fv.opt);
-    a.evaluate();
-    report((nm + " vs library: pressure").c_str(), max_rel_diff(r.p, m.p, m.n), 1e-12);
-    report((nm + " vs library: force fx, fy, torque").c_str(),
-           std::max({max_rel_diff(r.fx, m.fx, m.n), max_rel_diff(r.fy, m.fy, m.n), max_rel_diff(r.tq, m.tq, m.n)}),
-           1e-12);
-    model<double> f1 = base, f2 = base;
-    {
-      mpsbench::fused_solver s1(f1, step_dt(), exec(1), best_isa(), fv.opt);
-      mpsbench::fused_solver s2(f2, step_dt(), exec(2), best_isa(), fv.opt);
-      for (std::size_t k = 0; k < nsteps; ++k) {
-        s1.step();
-        s2.step();
-      }
-    }
-    double du = 0;
-    const double um = max_abs(lib1.ux[lib1.cur], lib1.n);
-    for (std::size_t i = 0; i < base.n; ++i) {
-      du = std::max(du, std::abs(f2.ux[f2.cur][i] - lib1.ux[lib1.cur][i]));
-      du = std::max(du, std::abs(f2.uy[f2.cur][i] - lib1.uy[lib1.cur][i]));
-    }
-    report((nm + " step x50 vs library: max |du| / max |u|").c_str(), du / um, 1e-10);
-    same((nm + " step x50: 1 vs 2 threads").c_str(), state_hash(f1) == state_hash(f2), true);
-  }
-  if (!mpsbench::alt_solver::supported(best_isa())) {
-    std::printf("  alternatives need avx2 or avx512: skipped\n");
-    return ok;
-  }
-  model<double> ref = base;
-  library_eval(ref, best_isa(), exec(1));
-  const double umax = max_abs(lib1.ux[lib1.cur], lib1.n);
-  for (auto kind : {mpsbench::alt_kind::colour, mpsbench::alt_kind::worker_buffers,
-                    mpsbench::alt_kind::worker_buffers_lattice}) {
-    const std::string nm = mpsbench::alt_name(kind);
-    {
-      model<double> m = base;
-      mpsbench::alt_solver a(m, step_dt(), kind, 2, exec(2), best_isa());
-      a.evaluate();
-      const auto& s = a.stats();
-      if (kind == mpsbench::alt_kind::colour)
-        std::printf("  %s: %zu bonds, %zu colours, %zu with padding\n", nm.c_str(), s.bonds, s.colours,
-                    s.padded_bonds);
-      else
-        std::printf("  %s: %zu bonds, %d half slots, %zu of %zu (slot, batch) groups with a repeated j\n",
-                    nm.c_str(), s.bonds, s.half_slots, s.conflict_groups, s.groups);
-      report((nm + " vs library: pressure").c_str(), max_rel_diff(ref.p, m.p, m.n), 1e-12);
-      report((nm + " vs library: force fx, fy").c_str(),
-             std::max(max_rel_diff(ref.fx, m.fx, m.n), max_rel_diff(ref.fy, m.fy, m.n)), 1e-12);
-      report((nm + " vs library: torque").c_str(), max_rel_diff(ref.tq, m.tq, m.n), 1e-12);
-    }
-    model<double> a1 = base, a2 = base, a2b = base;
-    {
-      mpsbench::alt_solver s1(a1, step_dt(), kind, 1, exec(1), best_isa());
-      mpsbench::alt_solver s2(a2, step_dt(), kind, 2, exec(2), best_isa());
-      mpsbench::alt_solver s3(a2b, step_dt(), kind, 2, exec(2), best_isa());
-      for (std::size_t k = 0; k < nsteps; ++k) {
-        s1.step();
-        s2.step();
-        s3.step();
-      }
-    }
-    double du = 0;
-    for (std::size_t i = 0; i < base.n; ++i) {
-      du = std::max(du, std::abs(a2.ux[a2.cur][i] - lib1.ux[lib1.cur][i]));
-      du = std::max(du, std::abs(a2.uy[a2.cur][i] - lib1.uy[lib1.cur][i]));
-    }
-    report((nm + " step x50 vs library: max |du| / max |u|").c_str(), du / umax, 1e-10);
-    same((nm + " step x50: run twice on 2 threads").c_str(), state_hash(a2) == state_hash(a2b), true);
-    same((nm + " step x50: 1 vs 2 threads").c_str(), state_hash(a1) == state_hash(a2),
-         kind == mpsbench::alt_kind::colour);
+    report("library solver step x50 vs pressure+force+integrate passes: max |du| / max |u|",
+           du / max_abs(lib1.ux[lib1.cur], lib1.n), 1e-10);
   }
   return ok;
 }
@@ -834,8 +583,7 @@ void register_all() {
     common(benchmark::RegisterBenchmark(("BM_StreamTriad/" + std::to_string(t)).c_str(), BM_StreamTriad, t), benchmark::kMillisecond);
   for (unsigned t : {1u, 2u})
     common(benchmark::RegisterBenchmark(("BM_L3Triad/" + std::to_string(t)).c_str(), BM_L3Triad, t), benchmark::kMicrosecond);
-  for (kern k : {kern::pressure, kern::force, kern::integrate, kern::force_integrate, kern::bond,
-                 kern::pressure_force_integrate})
+  for (kern k : {kern::pressure, kern::force, kern::integrate, kern::bond, kern::pressure_force_integrate})
     for (const char* real : {"float", "double"})
       for (isa i : available_isas())
         for (unsigned t : {1u, 2u}) {
@@ -868,23 +616,6 @@ void register_all() {
                    : benchmark::RegisterBenchmark(name.c_str(), BM_SceneStep<double>, b, d, t),
                benchmark::kMicrosecond);
       }
-  if (mpsbench::alt_solver::supported(best_isa()))
-    for (auto kind : {mpsbench::alt_kind::colour, mpsbench::alt_kind::worker_buffers,
-                      mpsbench::alt_kind::worker_buffers_lattice})
-      for (unsigned t : {1u, 2u})
-        common(benchmark::RegisterBenchmark(
-            ("BM_AltStep/" + mpsbench::alt_name(kind) + "/double/" + std::to_string(t)).c_str(),
-            BM_AltStep, kind, t), benchmark::kMicrosecond);
-  for (const layout_variant& lv : layout_variants)
-    if (mpsbench::layout_solver::supported(best_isa(), lv.opt))
-      for (unsigned t : {1u, 2u})
-        common(benchmark::RegisterBenchmark((std::string("BM_LayoutStep/") + lv.name + "/double/" + std::to_string(t)).c_str(),
-                                     BM_LayoutStep, lv, t), benchmark::kMicrosecond);
-  for (const fused_variant& fv : fused_variants)
-    if (mpsbench::fused_solver::supported(best_isa(), fv.opt))
-      for (unsigned t : {1u, 2u})
-        common(benchmark::RegisterBenchmark((std::string("BM_FusedStep/") + fv.name + "/double/" + std::to_string(t)).c_str(),
-                                     BM_FusedStep, fv, t), benchmark::kMicrosecond);
 }
 
 }  // namespace

@@ -64,7 +64,8 @@ int main() {
   // clamp the left column
   for (int j = 0; j < ny; ++j) inv_m[std::size_t(j * nx)] = inv_i[std::size_t(j * nx)] = 0;
 
-  // --- full neighbour list, slot-major, padded with inert self slots
+  // --- full neighbour list, padded with inert self slots, in the blocked
+  //     layout of the views (slot k of particle i at slot_index(slots, k, i))
   std::vector<std::vector<std::size_t>> nb(n);
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = 0; b < n; ++b)
@@ -76,7 +77,7 @@ int main() {
   avec<Real> r0x(T), r0y(T), ir0(T);
   for (std::size_t i = 0; i < S; ++i)
     for (int k = 0; k < slots; ++k) {
-      const std::size_t o = std::size_t(k) * S + i;
+      const std::size_t o = mpsquake::slot_index(slots, k, i);
       J[o] = idx(i);
       r0x[o] = re;
       r0y[o] = 0;

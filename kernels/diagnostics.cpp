@@ -28,7 +28,7 @@ bond_d bond_at(const model<Real>& m, std::size_t i, int k) {
   b.ey = duy - sn * r0x + h * r0y;
   b.inv_r0 = m.inv_r0[off];
   b.w = std::max(m.re * b.inv_r0 - 1, 0.0);
-  if (j == i || (m.tiled && m.present[j] == 0)) b.w = 0;  // missing neighbour or hole
+  if (j == i) b.w = 0;  // missing neighbour
   return b;
 }
 }  // namespace

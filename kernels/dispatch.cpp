@@ -124,15 +124,6 @@ void integrate_pass(isa i, const material_view<Real>& mv, const state_view<Real>
 }
 
 template <class Real>
-void force_integrate_pass(isa i, const neighbour_view<Real>& nv, const material_view<Real>& mv,
-                          const state_view<Real>& s, const pair_coeffs<Real>& pc, const Real* p,
-                          const velocity_view<Real>& v, const state_out<Real>& o,
-                          const step_params<Real>& sp, const force_view<Real>& store,
-                          std::size_t begin, std::size_t end) {
-  detail::table_for<Real>(i).force_integrate(nv, mv, s, pc, p, v, o, sp, store, begin, end);
-}
-
-template <class Real>
 void bond_pass(isa i, const neighbour_view<Real>& nv, const material_view<Real>& mv,
                const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
                const force_view<Real>& f, std::size_t begin, std::size_t end) {
@@ -206,11 +197,6 @@ void boundary_apply(const boundary_view<Real>& b, const material_view<Real>& mv,
                                   const force_view<R>&, const velocity_view<R>&,                \
                                   const state_out<R>&, const step_params<R>&, std::size_t,      \
                                   std::size_t);                                                 \
-  template void force_integrate_pass<R>(isa, const neighbour_view<R>&, const material_view<R>&, \
-                                        const state_view<R>&, const pair_coeffs<R>&, const R*,  \
-                                        const velocity_view<R>&, const state_out<R>&,           \
-                                        const step_params<R>&, const force_view<R>&,            \
-                                        std::size_t, std::size_t);                              \
   template void bond_pass<R>(isa, const neighbour_view<R>&, const material_view<R>&,            \
                              const state_view<R>&, const pair_coeffs<R>&, R*,                   \
                              const force_view<R>&, std::size_t, std::size_t);                   \

@@ -29,14 +29,13 @@ struct bond_kin {
 
 // Weight of slot k (Eq. 10): w = max(re/|r0| - 1, 0), so general padding
 // slots (just outside re) weigh 0; also 0 for a missing neighbour of the
-// lattice layout (a slot pointing at its own particle) and for a hole.
+// lattice layout (a slot pointing at its own particle).
 template <class Real>
 inline Real weight(const neighbour_view<Real>& nv, const pair_coeffs<Real>& pc, Real inv_r0,
                    std::size_t i, std::size_t j) {
   const Real w0 = pc.re * inv_r0 - Real(1);
   Real w = w0 > Real(0) ? w0 : Real(0);
   if (nv.lattice_r0x != nullptr && j == i) w = Real(0);
-  if (nv.present) w = w * nv.present[j];
   return w;
 }
 
@@ -177,24 +176,6 @@ void integrate(const material_view<Real>& mv, const state_view<Real>& s, const f
   for (std::size_t i = begin; i < end; ++i) advance(mv, s, v, o, sp, i, f.fx[i], f.fy[i], f.tq[i]);
 }
 
-template <class Real>
-void force_integrate(const neighbour_view<Real>& nv, const material_view<Real>& mv,
-                     const state_view<Real>& s, const pair_coeffs<Real>& pc, const Real* p,
-                     const velocity_view<Real>& v, const state_out<Real>& o,
-                     const step_params<Real>& sp, const force_view<Real>& store,
-                     std::size_t begin, std::size_t end) {
-  for (std::size_t i = begin; i < end; ++i) {
-    Real fx, fy, tq;
-    pair_sum(nv, mv, s, pc, p, i, fx, fy, tq);
-    if (store.fx) {
-      store.fx[i] = fx;
-      store.fy[i] = fy;
-      store.tq[i] = tq;
-    }
-    advance(mv, s, v, o, sp, i, fx, fy, tq);
-  }
-}
-
 // The solver's split: pass 1 forms the pressure and the elastic pair force
 // and torque from one evaluation of the bond kinematics; pass 2 adds the
 // pressure force, which needs the neighbours' p (only r_ij, no rotation).
@@ -284,8 +265,8 @@ void pressure_integrate_damped(const neighbour_view<Real>& nv, const material_vi
 
 template <class Real>
 kernel_table<Real> scalar_table() {
-  return {&pressure<Real>,        &force<Real>, &integrate<Real>, &force_integrate<Real>,
-          &bond<Real>, &pressure_integrate<Real>, &pressure_integrate_damped<Real>};
+  return {&pressure<Real>, &force<Real>, &integrate<Real>, &bond<Real>, &pressure_integrate<Real>,
+          &pressure_integrate_damped<Real>};
 }
 template kernel_table<float> scalar_table<float>();
 template kernel_table<double> scalar_table<double>();

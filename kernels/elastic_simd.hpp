@@ -1,8 +1,9 @@
 // kernels/elastic_simd.hpp: the elastic kernels on xsimd batches.
 //
-// Layout and lanes: lane l of a batch is particle i0 + l of the Morton order;
-// per-particle data and the slot-major neighbour tables (slot k of particle i
-// at nv.at(k, i): k * stride + i, or blocked) are loaded aligned, the neighbour's data is gathered by
+// Layout and lanes: lane l of a batch is particle i0 + l of the model's order
+// (rows or Morton); per-particle data and the blocked neighbour tables (slot
+// k of particle i at nv.at(k, i)) are loaded aligned, the neighbour's data is
+// loaded as a contiguous run where the run table has one, else gathered by
 // index. The tables are full lists, so a batch writes only its own particles:
 // no scatter, no colouring, no atomics, and any partition of the particle
 // range gives bitwise the same result.
@@ -124,9 +125,9 @@ struct elastic_simd {
 
   // Weight w = max(re/|r0| - 1, 0) (Eq. 10), zero for a missing neighbour
   // (lattice layout: a slot pointing at its own particle; a contiguous run
-  // never does) and for a hole of a tiled model.
+  // never does).
   template <bool Lattice>
-  MPSQUAKE_ALWAYS_INLINE static B weight(const neighbour_view<Real>& nv, const kin& b, const B& re,
+  MPSQUAKE_ALWAYS_INLINE static B weight(const kin& b, const B& re,
                                          const B& inv_r0, const I& self) {
     B w = xsimd::max(re * inv_r0 - B(Real(1)), B(Real(0)));
     if constexpr (Lattice) {
@@ -136,7 +137,6 @@ struct elastic_simd {
         w = w & xsimd::bitwise_cast<B>(keep);
       }
     }
-    if (nv.present) w = w * fetch(nv.present, b);
     return w;
   }
 
@@ -162,7 +162,7 @@ struct elastic_simd {
     b.ex = (dux + h * r0x) + sn * r0y;
     b.ey = (duy - sn * r0x) + h * r0y;
     b.rr = b.rx * b.rx + b.ry * b.ry;
-    b.w = weight<Lattice>(nv, b, re, b.inv_r0, self);
+    b.w = weight<Lattice>(b, re, b.inv_r0, self);
     return b;
   }
 
@@ -299,27 +299,6 @@ struct elastic_simd {
               B::load_aligned(f.tq + i));
   }
 
-  template <bool L>
-  static void force_integrate_t(const neighbour_view<Real>& nv, const material_view<Real>& mv,
-                                const state_view<Real>& s, const pair_coeffs<Real>& pc,
-                                const Real* p, const velocity_view<Real>& v,
-                                const state_out<Real>& o, const step_params<Real>& sp,
-                                const force_view<Real>& store, std::size_t begin,
-                                std::size_t end) {
-    const B dt(sp.dt);
-    const I iota = lane_iota();
-    for (std::size_t i = begin; i < end; i += W) {
-      B fx, fy, tq;
-      pair_sum<L>(nv, mv, s, pc, p, i, iota, fx, fy, tq);
-      if (store.fx) {
-        fx.store_aligned(store.fx + i);
-        fy.store_aligned(store.fy + i);
-        tq.store_aligned(store.tq + i);
-      }
-      advance(mv, s, v, o, dt, i, fx, fy, tq);
-    }
-  }
-
   // the layout is chosen once per call, outside the loops
   static void pressure(const neighbour_view<Real>& nv, const material_view<Real>& mv,
                        const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
@@ -331,14 +310,6 @@ struct elastic_simd {
                     const force_view<Real>& out, std::size_t b, std::size_t e) {
     nv.lattice_r0x ? force_t<true>(nv, mv, s, pc, p, out, b, e)
                    : force_t<false>(nv, mv, s, pc, p, out, b, e);
-  }
-  static void force_integrate(const neighbour_view<Real>& nv, const material_view<Real>& mv,
-                              const state_view<Real>& s, const pair_coeffs<Real>& pc,
-                              const Real* p, const velocity_view<Real>& v,
-                              const state_out<Real>& o, const step_params<Real>& sp,
-                              const force_view<Real>& store, std::size_t b, std::size_t e) {
-    nv.lattice_r0x ? force_integrate_t<true>(nv, mv, s, pc, p, v, o, sp, store, b, e)
-                   : force_integrate_t<false>(nv, mv, s, pc, p, v, o, sp, store, b, e);
   }
 
   // ---- the solver's two-pass split (see kernels.hpp: bond_pass and
@@ -401,7 +372,7 @@ struct elastic_simd {
         const B rx = r0x + (fetch(s.ux, b) - uxi);
         const B ry = r0y + (fetch(s.uy, b) - uyi);
         const B rr = rx * rx + ry * ry;
-        const B w = weight<L>(nv, b, re, inv_r0, self);
+        const B w = weight<L>(b, re, inv_r0, self);
         const B kp = ((kpf * w) * (pi + fetch(p, b))) / rr;
         fx = fx - kp * rx;
         fy = fy - kp * ry;
@@ -446,8 +417,7 @@ struct elastic_simd {
   }
 
   static kernel_table<Real> table() {
-    return {&pressure,        &force, &integrate, &force_integrate, &bond, &pressure_integrate,
-            &pressure_integrate_damped};
+    return {&pressure, &force, &integrate, &bond, &pressure_integrate, &pressure_integrate_damped};
   }
 };
 

@@ -4,22 +4,16 @@
 #include <cmath>
 #include <cstring>
 #include <numbers>
-#include <stdexcept>
-#include <string>
 
 #include "mpsquake/failure.hpp"
 
 namespace mpsquake {
 
 template <class Real>
-bond_state<Real> bond_state<Real>::from_model(const model<Real>& m, std::size_t block) {
+bond_state<Real> bond_state<Real>::from_model(const model<Real>& m) {
   const std::size_t S = m.stride, K = std::size_t(m.slots);
-  if (block != 0 && block != max_lanes)
-    throw std::invalid_argument("bond_state::from_model: block " + std::to_string(block) +
-                                ": expected 0 (slot-major) or " + std::to_string(max_lanes));
   const neighbour_view<Real> nv = m.neighbours();
   bond_state b;
-  b.block = block;
   b.slots = m.slots;
   b.j.assign(K * S, index_t<Real>(0));
   for (avector<Real>* a : {&b.r0x, &b.r0y, &b.sepx, &b.sepy, &b.w, &b.inv_r0})
@@ -27,18 +21,16 @@ bond_state<Real> bond_state<Real>::from_model(const model<Real>& m, std::size_t 
   const bool lat = nv.lattice_r0x != nullptr;
   for (std::size_t k = 0; k < K; ++k)
     for (std::size_t i = 0; i < S; ++i) {
-      const std::size_t from = nv.at(int(k), i);  // the model's table, its own layout
-      const std::size_t off = slot_index(block, m.slots, S, int(k), i);  // the layout written
-      const Real rx = lat ? nv.lattice_r0x[k] : nv.r0x[from];
-      const Real ry = lat ? nv.lattice_r0y[k] : nv.r0y[from];
-      const Real inv = lat ? nv.lattice_inv_r0[k] : nv.inv_r0[from];
-      const std::size_t j = std::size_t(nv.j[from]);
-      b.j[off] = nv.j[from];
+      const std::size_t off = nv.at(int(k), i);
+      const Real rx = lat ? nv.lattice_r0x[k] : nv.r0x[off];
+      const Real ry = lat ? nv.lattice_r0y[k] : nv.r0y[off];
+      const Real inv = lat ? nv.lattice_inv_r0[k] : nv.inv_r0[off];
+      const std::size_t j = std::size_t(nv.j[off]);
+      b.j[off] = nv.j[off];
       // the weight exactly as the elastic kernels compute it (elastic_scalar.cpp)
       const Real w0 = Real(m.re) * inv - Real(1);
       Real w = w0 > Real(0) ? w0 : Real(0);
       if (lat && j == i) w = Real(0);
-      if (nv.present) w = w * nv.present[j];
       b.r0x[off] = b.sepx[off] = rx;
       b.r0y[off] = b.sepy[off] = ry;
       b.inv_r0[off] = inv;
@@ -63,7 +55,6 @@ void bond_state<Real>::compute_runs() {
   nv.stride = j.size() / std::size_t(slots);
   nv.slots = slots;
   nv.j = j.data();
-  nv.block = block;
   runs = run_table(nv);
   reach = 0;
   for (int k = 0; k < slots; ++k)
@@ -79,7 +70,6 @@ void bond_state<Real>::compute_changed(const model<Real>& m) {
   if (slots == 0) return;
   const std::size_t S = j.size() / std::size_t(slots), K = std::size_t(slots), G = S / max_lanes;
   changed.assign(G * K, 1);
-  if (m.tiled) return;  // holes: w depends on the neighbour's presence, always loaded
   const Real re = Real(m.re);
   auto eq = [](Real a, Real b) { return std::memcmp(&a, &b, sizeof(Real)) == 0; };  // bitwise
   for (std::size_t g = 0; g < G; ++g)
@@ -87,7 +77,7 @@ void bond_state<Real>::compute_changed(const model<Real>& m) {
       if (runs[g * K + k] < 0) continue;
       bool same = true;
       for (std::size_t l = 0; l < max_lanes && same; ++l) {
-        const std::size_t off = slot_index(block, slots, S, int(k), g * max_lanes + l);
+        const std::size_t off = slot_index(slots, int(k), g * max_lanes + l);
         // what the kernels compute for a clean entry (failure_body.hpp)
         const Real inv = lat_inv_r0.empty() ? inv_r0[off] : lat_inv_r0[k];
         const Real sx = lat_sepx.empty() ? sepx[off] : lat_sepx[k];
@@ -104,10 +94,8 @@ template <class Real>
 neighbour_view<Real> bond_state<Real>::neighbours(const model<Real>& m) const {
   neighbour_view<Real> nv = m.neighbours_general();
   nv.j = j.data();
-  nv.block = block;
   nv.r0x = nv.r0y = nv.inv_r0 = nullptr;  // the failure kernels read the bond state's
   nv.runs = runs.empty() ? nullptr : runs.data();  // of j (the same as the model's)
-  if (m.tiled) nv.present = m.present.data();
   return nv;
 }
 
@@ -117,7 +105,6 @@ strength_arrays<Real> strength_arrays<Real>::from_model(const model<Real>& m) {
   s.coh.assign(m.stride, Real(0));
   s.tanphi.assign(m.stride, Real(0));
   for (std::size_t i = 0; i < m.n; ++i) {
-    if (m.is_hole(i)) continue;
     const material& mt = m.materials[std::size_t(m.mat[i])];
     s.coh[i] = Real(mt.cohesion);
     s.tanphi[i] = Real(std::tan(mt.friction_deg * std::numbers::pi / 180.0));

@@ -17,11 +17,6 @@ struct kernel_table {
   void (*integrate)(const material_view<Real>&, const state_view<Real>&, const force_view<Real>&,
                     const velocity_view<Real>&, const state_out<Real>&, const step_params<Real>&,
                     std::size_t, std::size_t) = nullptr;
-  void (*force_integrate)(const neighbour_view<Real>&, const material_view<Real>&,
-                          const state_view<Real>&, const pair_coeffs<Real>&, const Real*,
-                          const velocity_view<Real>&, const state_out<Real>&,
-                          const step_params<Real>&, const force_view<Real>&, std::size_t,
-                          std::size_t) = nullptr;
   void (*bond)(const neighbour_view<Real>&, const material_view<Real>&, const state_view<Real>&,
                const pair_coeffs<Real>&, Real*, const force_view<Real>&, std::size_t,
                std::size_t) = nullptr;

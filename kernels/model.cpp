@@ -8,7 +8,6 @@
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
-#include <unordered_map>
 
 namespace mpsquake {
 
@@ -104,9 +103,7 @@ pair_coeffs<Real> model<Real>::coeffs() const {
 }
 template <class Real>
 neighbour_view<Real> model<Real>::neighbours_general() const {
-  neighbour_view<Real> v{stride, slots, nbr.data(), r0x.data(), r0y.data(), inv_r0.data()};
-  v.block = block;
-  return v;
+  return {stride, slots, nbr.data(), r0x.data(), r0y.data(), inv_r0.data()};
 }
 // Rows 0 .. rows-1 of the neighbour table (nbr, r0x, r0y, inv_r0): entry
 // src(k, i) moves to dst(k, i), its neighbour index through j_of.
@@ -129,17 +126,6 @@ void model<Real>::move_slots(std::size_t rows, Dst dst, Src src, J j_of) {
   inv_r0.swap(ir2);
 }
 template <class Real>
-void model<Real>::set_block(std::size_t b) {
-  if (b != 0 && b != max_lanes)
-    throw std::invalid_argument("model::set_block: " + std::to_string(b) + ": expected 0 (slot-major) or " +
-                                std::to_string(max_lanes) + " (blocked)");
-  if (b == block) return;
-  move_slots(stride, [&](int k, std::size_t i) { return slot_index(b, slots, stride, k, i); },
-             [&](int k, std::size_t i) { return slot(k, i); }, [](index_t<Real> j) { return j; });
-  block = b;
-  compute_runs();
-}
-template <class Real>
 neighbour_view<Real> model<Real>::neighbours() const {
   neighbour_view<Real> v = neighbours_general();
   if (lattice_layout) {
@@ -147,7 +133,6 @@ neighbour_view<Real> model<Real>::neighbours() const {
     v.lattice_r0y = lat_r0y.data();
     v.lattice_inv_r0 = lat_inv_r0.data();
   }
-  if (tiled) v.present = present.data();
   if (!runs.empty()) v.runs = runs.data();
   return v;
 }
@@ -158,7 +143,7 @@ avector<std::int32_t> run_table(const neighbour_view<Real>& nv) {
   avector<std::int32_t> runs(groups * std::size_t(nv.slots), -1);
   for (std::size_t g = 0; g < groups; ++g)
     for (int k = 0; k < nv.slots; ++k) {
-      const std::size_t off = nv.at(k, g * max_lanes);  // the group's lanes follow it in either layout
+      const std::size_t off = nv.at(k, g * max_lanes);  // the group's lanes follow it
       const auto j0 = std::int64_t(nv.j[off]);
       bool run = j0 != std::int64_t(g * max_lanes) && j0 >= 0 &&
                  std::size_t(j0) + max_lanes <= nv.stride;
@@ -248,7 +233,6 @@ void model<Real>::set_rayleigh(double f1_hz, double f2_hz) {
   gy_prev.assign(stride, Real(0));
   gt_prev.assign(stride, Real(0));
   for (std::size_t i = 0; i < n; ++i) {
-    if (id[i] < 0) continue;  // hole
     const double h = materials[std::size_t(mat[i])].damping;
     damp_alpha[i] = Real(rayleigh_a1 * h);
     damp_beta[i] = Real(rayleigh_a2 * h);
@@ -274,7 +258,7 @@ void model<Real>::reorder(std::span<const std::int32_t> perm) {
   permute(id, perm, n);
   permute(mat, perm, n);
   permute(nbonds, perm, n);
-  for (auto* a : {&inv_m, &inv_i, &mu, &lam, &vx, &vy, &om, &p, &fx, &fy, &tq, &present})
+  for (auto* a : {&inv_m, &inv_i, &mu, &lam, &vx, &vy, &om, &p, &fx, &fy, &tq})
     permute(*a, perm, n);
   if (damped())
     for (auto* a : {&damp_alpha, &damp_beta, &gx_prev, &gy_prev, &gt_prev}) permute(*a, perm, n);
@@ -284,8 +268,7 @@ void model<Real>::reorder(std::span<const std::int32_t> perm) {
   move_slots(n, [&](int k, std::size_t i) { return slot(k, i); },
              [&](int k, std::size_t i) { return slot(k, std::size_t(perm[i])); },
              [&](index_t<Real> j) { return index_t<Real>(inv[std::size_t(j)]); });
-  for (std::size_t k = 0; k < n; ++k)
-    if (id[k] >= 0) index_of_id[std::size_t(id[k])] = std::int32_t(k);
+  for (std::size_t k = 0; k < n; ++k) index_of_id[std::size_t(id[k])] = std::int32_t(k);
   compute_runs();
 }
 
@@ -341,8 +324,7 @@ namespace {
 template <class Real>
 model<Real> build_impl(std::span<const point2> pts, std::span<const int> mi,
                        std::vector<material> mats, double D, double q, double px, double py,
-                       double cell_over_D, bool want_lattice, std::span<const char> hole,
-                       particle_order order) {
+                       double cell_over_D, bool want_lattice, particle_order order) {
   if (!(D > 0)) bad("lattice.D", "expected a spacing > 0 m");
   if (!(q > 1 && q < 8)) bad("lattice.re", "expected 1 < re/D < 8");
   if (pts.size() != mi.size()) bad("points", "one material index per point expected");
@@ -497,7 +479,7 @@ model<Real> build_impl(std::span<const point2> pts, std::span<const int> mi,
   const Real pad_inv = Real(1 / re) * Real(1 - 1e-3);
   for (std::size_t i = 0; i < S; ++i)
     for (int k = 0; k < m.slots; ++k) {
-      const std::size_t off = std::size_t(k) * S + i;
+      const std::size_t off = m.slot(k, i);
       m.nbr[off] = index_t<Real>(i);
       m.r0x[off] = Real(re);
       m.r0y[off] = 0;
@@ -507,8 +489,8 @@ model<Real> build_impl(std::span<const point2> pts, std::span<const int> mi,
   if (m.lattice_layout)  // padding slot k keeps direction k: both layouts then agree bitwise
     for (std::size_t i = 0; i < S; ++i)
       for (int k = 0; k < m.slots; ++k) {
-        m.r0x[std::size_t(k) * S + i] = m.lat_r0x[std::size_t(k)];
-        m.r0y[std::size_t(k) * S + i] = m.lat_r0y[std::size_t(k)];
+        m.r0x[m.slot(k, i)] = m.lat_r0x[std::size_t(k)];
+        m.r0y[m.slot(k, i)] = m.lat_r0y[std::size_t(k)];
       }
   for (std::size_t i = 0; i < m.n; ++i) {
     const int k = mi[i];
@@ -530,7 +512,7 @@ model<Real> build_impl(std::span<const point2> pts, std::span<const int> mi,
         b.dx = dirs[slot].a * D;
         b.dy = dirs[slot].b * D;
       }
-      const std::size_t off = slot * S + i;
+      const std::size_t off = m.slot(int(slot), i);
       m.nbr[off] = index_t<Real>(b.j);
       // X_j - X_i in double, then rounded: the mirrored slot holds the exact negation
       m.r0x[off] = Real(b.dx);
@@ -538,37 +520,6 @@ model<Real> build_impl(std::span<const point2> pts, std::span<const int> mi,
       // |r0| from the double vector, symmetric in (i, j) bitwise
       m.inv_r0[off] = Real(1 / std::hypot(b.dx, b.dy));
     }
-  }
-  m.present.assign(S, 0);
-  for (std::size_t i = 0; i < m.n; ++i) m.present[i] = 1;
-  if (!hole.empty()) {  // tiled: keep the given order, make the holes inert
-    m.tiled = true;
-    m.order = particle_order::morton;  // of the tiles
-    std::int32_t next = 0;
-    for (std::size_t i = 0; i < m.n; ++i) {
-      if (hole[i]) {
-        m.id[i] = -1;
-        m.present[i] = 0;
-        m.inv_m[i] = m.inv_i[i] = m.mu[i] = m.lam[i] = 0;
-        m.nbonds[i] = 0;
-        ++m.holes;
-      } else {
-        m.id[i] = next++;
-      }
-    }
-    m.index_of_id.assign(std::size_t(next), -1);
-    for (std::size_t i = 0; i < m.n; ++i) {
-      if (m.id[i] < 0) continue;
-      m.index_of_id[std::size_t(m.id[i])] = std::int32_t(i);
-      int real = 0;
-      for (int k = 0; k < m.slots; ++k) {
-        const auto j = std::size_t(m.nbr[m.slot(k, i)]);
-        if (j != i && !hole[j]) ++real;
-      }
-      m.nbonds[i] = real;
-    }
-    m.compute_runs();
-    return m;
   }
   if (order == particle_order::rows)
     m.row_sort();
@@ -583,8 +534,7 @@ model<Real> build_from_points(std::span<const point2> pts, std::span<const int> 
                               std::vector<material> mats, double D, double q, double px,
                               double py, double cell_over_D, bool want_lattice,
                               particle_order order) {
-  return build_impl<Real>(pts, mi, std::move(mats), D, q, px, py, cell_over_D, want_lattice, {},
-                          order);
+  return build_impl<Real>(pts, mi, std::move(mats), D, q, px, py, cell_over_D, want_lattice, order);
 }
 
 lattice_sites lattice_points(const lattice_spec& s) {
@@ -623,61 +573,9 @@ lattice_sites lattice_points(const lattice_spec& s) {
 
 template <class Real>
 model<Real> build_lattice(const lattice_spec& s) {
-  lattice_sites ls = lattice_points(s);
-  const std::vector<point2>& pts = ls.points;
-  const std::vector<int>& mi = ls.material;
-  const std::vector<std::array<long, 2>>& site = ls.site;
-  if (s.tile_w > 0 || s.tile_h > 0) {
-    if (s.tile_w <= 0 || s.tile_w % int(max_lanes) != 0 || s.tile_h <= 0)
-      bad("lattice.tile", "expected tile_w a positive multiple of " + std::to_string(max_lanes) +
-                              " and tile_h > 0");
-    if (pts.empty()) bad("domain", "no lattice point lies inside the domain");
-    long imin = site[0][0], jmin = site[0][1];
-    for (auto& st : site) {
-      imin = std::min(imin, st[0]);
-      jmin = std::min(jmin, st[1]);
-    }
-    const long TW = s.tile_w, TH = s.tile_h;
-    // occupied tiles in Morton order
-    std::vector<std::pair<std::uint64_t, std::array<long, 2>>> tiles;
-    for (auto& st : site) {
-      const long ti = (st[0] - imin) / TW, tj = (st[1] - jmin) / TH;
-      tiles.push_back({morton_key(std::uint32_t(ti), std::uint32_t(tj)), {ti, tj}});
-    }
-    std::sort(tiles.begin(), tiles.end());
-    tiles.erase(std::unique(tiles.begin(), tiles.end()), tiles.end());
-    std::unordered_map<std::uint64_t, std::size_t> where;  // (i, j) -> input point
-    auto key = [](long i, long j) { return (std::uint64_t(std::uint32_t(i)) << 32) | std::uint32_t(j); };
-    for (std::size_t q = 0; q < site.size(); ++q) where[key(site[q][0], site[q][1])] = q;
-    std::vector<point2> tp;
-    std::vector<int> tm;
-    std::vector<char> hole;
-    std::vector<std::size_t> src;
-    for (auto& t : tiles)
-      for (long lj = 0; lj < TH; ++lj)
-        for (long li = 0; li < TW; ++li) {
-          const long i = imin + t.second[0] * TW + li, j = jmin + t.second[1] * TH + lj;
-          const auto it = where.find(key(i, j));
-          tp.push_back({s.D / 2 + double(i) * s.D + s.offset_x, s.D / 2 + double(j) * s.D + s.offset_y});
-          tm.push_back(it == where.end() ? s.default_material : mi[it->second]);
-          hole.push_back(it == where.end());
-          src.push_back(it == where.end() ? std::size_t(-1) : it->second);
-        }
-    model<Real> m = build_impl<Real>(tp, tm, s.materials, s.D, s.re_over_D, s.period_x, s.period_y,
-                                     s.cell_over_D, true, hole, particle_order::rows);
-    // identities as in the untiled model: the index in the row-major site list
-    for (std::size_t q = 0; q < m.n; ++q)
-      if (!hole[q]) m.id[q] = std::int32_t(src[q]);
-    m.index_of_id.assign(pts.size(), -1);
-    for (std::size_t q = 0; q < m.n; ++q)
-      if (m.id[q] >= 0) m.index_of_id[std::size_t(m.id[q])] = std::int32_t(q);
-    m.set_block(s.block);
-    return m;
-  }
-  model<Real> m = build_from_points<Real>(pts, mi, s.materials, s.D, s.re_over_D, s.period_x,
-                                          s.period_y, s.cell_over_D, s.lattice_layout, s.order);
-  m.set_block(s.block);
-  return m;
+  const lattice_sites ls = lattice_points(s);
+  return build_from_points<Real>(ls.points, ls.material, s.materials, s.D, s.re_over_D, s.period_x,
+                                 s.period_y, s.cell_over_D, s.lattice_layout, s.order);
 }
 
 template <class To, class From>
@@ -721,12 +619,8 @@ model<To> convert(const model<From>& a) {
   cv(a.r0x, b.r0x);
   cv(a.r0y, b.r0y);
   cv(a.inv_r0, b.inv_r0);
-  b.block = a.block;
   b.lattice_layout = a.lattice_layout;
-  b.tiled = a.tiled;
   b.order = a.order;
-  b.holes = a.holes;
-  cv(a.present, b.present);
   b.runs = a.runs;
   cv(a.lat_r0x, b.lat_r0x);
   cv(a.lat_r0y, b.lat_r0y);

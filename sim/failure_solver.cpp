@@ -33,7 +33,7 @@ failure_solver<Real>::failure_solver(model<Real>& m, double dt, const dt_estimat
   if (!(opt_.skin_over_D > 0))
     throw std::invalid_argument("failure_solver_options.skin_over_D: expected > 0");
   const std::size_t S = m_.stride;
-  bonds_ = mpsquake::bond_state<Real>::from_model(m_, opt_.bond_block);
+  bonds_ = mpsquake::bond_state<Real>::from_model(m_);
   const neighbour_view<Real> nv = bonds_.neighbours(m_);
   strength_arrays<Real> sa = strength_arrays<Real>::from_model(m_);
   coh_ = std::move(sa.coh);
@@ -48,7 +48,6 @@ failure_solver<Real>::failure_solver(model<Real>& m, double dt, const dt_estimat
   for (const material& mt : m_.materials) vp = std::max(vp, mt.vp());
   max_speed_ = opt_.max_speed > 0 ? opt_.max_speed : 100 * vp;
   for (std::size_t i = 0; i < m_.n; ++i) {
-    if (m_.is_hole(i)) continue;
     real_[i] = 1;
     if (m_.inv_m[i] == Real(0))
       fixed_[i] = 1;

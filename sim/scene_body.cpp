@@ -15,10 +15,10 @@ template <class Real>
 std::vector<std::int32_t> base_row(const model<Real>& m) {
   double ymin = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < m.n; ++i)
-    if (!m.is_hole(i)) ymin = std::min(ymin, m.y0[i]);
+    ymin = std::min(ymin, m.y0[i]);
   std::vector<std::int32_t> ids;
   for (std::size_t i = 0; i < m.n; ++i)
-    if (!m.is_hole(i) && m.y0[i] < ymin + 0.5 * m.D) ids.push_back(m.id[i]);
+    if (m.y0[i] < ymin + 0.5 * m.D) ids.push_back(m.id[i]);
   std::sort(ids.begin(), ids.end());
   return ids;
 }
@@ -29,7 +29,7 @@ std::int32_t nearest_surface_particle(const model<Real>& m, double x, double y) 
   double best = std::numeric_limits<double>::infinity();
   std::int32_t id = -1;
   for (std::size_t i = 0; i < m.n; ++i) {
-    if (m.is_hole(i) || m.nbonds[i] >= interior) continue;
+    if (m.nbonds[i] >= interior) continue;
     const double d = std::hypot(m.x0[i] - x, m.y0[i] - y);
     // ties (a point midway between two particles): the smaller identity
     if (d < best - 1e-9 * m.D || (std::abs(d - best) <= 1e-9 * m.D && m.id[i] < id)) {
@@ -83,7 +83,7 @@ scene_body<Real> build_scene_body(const scene& sc) {
                                  s.order);
   // identities are the points' order: the table's are >= body_particles
   for (std::size_t i = 0; i < out.m.n; ++i)
-    if (!out.m.is_hole(i) && std::size_t(out.m.id[i]) >= out.body_particles) {
+    if (std::size_t(out.m.id[i]) >= out.body_particles) {
       out.m.fix(i);
       ++out.table_particles;
     }

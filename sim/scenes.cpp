@@ -39,7 +39,6 @@ scene wave_slope_scene(double D, double uniform_h, double re_over_D) {
   scene sc;
   sc.name = uniform_h >= 0 ? "wave-slope-uniform" : "wave-slope";
   sc.lattice = wave_slope_spec(D, re_over_D);
-  sc.lattice.tile_w = sc.lattice.tile_h = 0;  // storage: the driver's choice
   table1_damping(sc.lattice, uniform_h);
   ricker_base(sc);
   sc.receivers = {{"slope-top", 600, 261}, {"crest", 200, 261}, {"mid-face", 680.5, 180.5},

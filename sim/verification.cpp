@@ -55,7 +55,7 @@ wave_measurement measure_plane_wave(const material& mat, wave_kind kind, int ppw
   }
   const dt_estimate est = estimate_stable_dt(m, {}, &ex);
   const double dt = o.dt_factor * est.dt_limit;
-  elastic_solver<Real> sol(m, dt, est, ex, {o.kernels, 1024, false});
+  elastic_solver<Real> sol(m, dt, est, ex, {o.kernels, 1024});
   const double c_th = kind == wave_kind::p ? mat.vp() : mat.vs();
   const double T = ppw * D / c_th;
   const auto nsteps = std::size_t(std::ceil((o.periods + 0.25) * T / dt));

@@ -48,7 +48,6 @@ cantilever_measurement measure_cantilever(const material& mat, const cantilever_
   const double wL = eb_mode(1)[0];
   std::vector<std::size_t> tip;
   for (std::size_t i = 0; i < m.n; ++i) {
-    if (m.is_hole(i)) continue;  // (tiled storage) not a particle
     const double x = m.x0[i], y = m.y0[i];
     if (x < 0) {
       m.fix(i);
@@ -62,7 +61,7 @@ cantilever_measurement measure_cantilever(const material& mat, const cantilever_
   }
   const dt_estimate est = estimate_stable_dt(m, {}, &ex);
   const double dt = o.dt_factor * est.dt_limit;
-  elastic_solver<Real> sol(m, dt, est, ex, {o.kernels, 1024, false});
+  elastic_solver<Real> sol(m, dt, est, ex, {o.kernels, 1024});
   // duration from the plane-strain Euler-Bernoulli estimate, with a margin
   // for the lower Timoshenko / lattice frequency
   const double E = mat.mu * (3 * mat.lambda + 2 * mat.mu) / (mat.lambda + mat.mu);

@@ -60,7 +60,6 @@ double lattice_plane_wave_speed(const material& mat, wave_kind kind, int ppw,
   std::vector<double> sn(m.n), cs(m.n);
   double ss = 0, cc = 0;
   for (std::size_t i = 0; i < m.n; ++i) {
-    if (m.is_hole(i)) continue;  // (tiled storage) the mode is zero there
     sn[i] = std::sin(k * m.x0[i]);
     cs[i] = std::cos(k * m.x0[i]);
     ss += sn[i] * sn[i];

@@ -48,10 +48,6 @@ rayleigh_measurement measure_rayleigh_wave(const material& mat, int ppw, const m
   std::vector<std::size_t> top;
   double norm_top = 0, norm_all = 0;
   for (std::size_t i = 0; i < m.n; ++i) {
-    if (m.is_hole(i)) {  // (tiled storage) not a particle
-      phi[i] = {0, 0, 0};
-      continue;
-    }
     if (m.y0[i] < fixed_rows * D) {
       m.fix(i);
       m.set_displacement(i, 0, 0, 0);
@@ -70,7 +66,7 @@ rayleigh_measurement measure_rayleigh_wave(const material& mat, int ppw, const m
   if (!(norm_top > 0)) throw std::invalid_argument("rayleigh: the mode field vanishes on the surface");
   const dt_estimate est = estimate_stable_dt(m, {}, &ex);
   const double dt = o.dt_factor * est.dt_limit;
-  elastic_solver<Real> sol(m, dt, est, ex, {o.kernels, 1024, false});
+  elastic_solver<Real> sol(m, dt, est, ex, {o.kernels, 1024});
   // c_R / Vs > 0.87 for every Poisson ratio in [0, 1/2]
   const double T_guess = lambda / (0.87 * mat.vs());
   const auto nsteps = std::size_t(std::ceil((o.periods + 0.25) * T_guess / dt));

@@ -88,7 +88,6 @@ int main(int argc, char** argv) {
   // source: surface-normal velocity pulse about the surface point s = 0
   const double sigma = 10, v0 = 1e-3;
   for (std::size_t i = 0; i < m.n; ++i) {
-    if (m.is_hole(i)) continue;
     const double dx = m.x0[i] - Os.x, dy = m.y0[i] - Os.y;
     const double g = v0 * std::exp(-(dx * dx + dy * dy) / (sigma * sigma));
     m.vx[i] = g * nin.x;
@@ -102,7 +101,6 @@ int main(int argc, char** argv) {
     std::size_t best = 0;
     double bd = 1e300;
     for (std::size_t i = 0; i < m.n; ++i) {
-      if (m.is_hole(i)) continue;
       const double d2 = (m.x0[i] - p.x) * (m.x0[i] - p.x) + (m.y0[i] - p.y) * (m.y0[i] - p.y);
       if (d2 < bd) bd = d2, best = i;
     }

@@ -19,7 +19,7 @@ struct aligned_allocator {
   template <class U> aligned_allocator(const aligned_allocator<U, Align>&) noexcept {}
   // Arrays of 4 MiB and more are aligned to 2 MiB and offered to the kernel
   // as transparent huge pages (Linux, THP in "madvise" mode): the kernels
-  // stream tens of slot-major arrays at once, which with 4 KiB pages costs
+  // stream tens of per-particle and per-slot arrays at once, which with 4 KiB pages costs
   // a TLB miss per page and stream on large bodies.
   static constexpr std::size_t huge = std::size_t(4) << 20;
   static constexpr std::size_t huge_align = std::size_t(2) << 20;

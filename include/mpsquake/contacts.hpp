@@ -9,11 +9,11 @@
 // bond) and no pressure term; it is dropped when the particles separate
 // (c_ij > 0). This is DEM's contact.
 //
-// Storage: per particle a fixed number of contact slots (slot-major, like
-// the bond slots), each particle holding its own side of every contact, so
-// that every kernel writes only the entries of its own particles. Both ends
-// compute bitwise opposite vectors and equal scalars, so they form, slip and
-// drop a contact together.
+// Storage: per particle a fixed number of contact slots (slot-major: slot q
+// of particle i at q * stride + i), each particle holding its own side of
+// every contact, so that every kernel writes only the entries of its own
+// particles. Both ends compute bitwise opposite vectors and equal scalars,
+// so they form, slip and drop a contact together.
 //
 // Detection looks at two kinds of pair, and only at particles where a contact
 // can form:
@@ -63,7 +63,7 @@ template <class Real>
 struct contact_geometry {
   const double* x0 = nullptr;  ///< reference positions (double)
   const double* y0 = nullptr;
-  const std::int32_t* real = nullptr;  ///< [stride] 1 for a real, movable-or-fixed particle, 0 hole/padding
+  const std::int32_t* real = nullptr;  ///< [stride] 1 for a real, movable-or-fixed particle, 0 padding
   const std::int32_t* fixed = nullptr; ///< [stride] 1 for a fixed (rigid) particle
   /// The open bond slots (mark_open_slots), [open_slot_words(slots) * stride];
   /// nullptr: no contact forms from a bond slot

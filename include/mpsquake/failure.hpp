@@ -1,9 +1,8 @@
 // mpsquake/failure.hpp: the failure kernels (method spec "Failure", Eqs. 31-37).
 //
 // A scene with failure keeps, per neighbour slot of the model's full list
-// (slot k of particle i at nv.at(k, i): slot-major like the model's own
-// table, or blocked, as the failure solver keeps it; see bond_state), the
-// bond's state:
+// (slot k of particle i at nv.at(k, i), the blocked layout of the model's
+// own table; see bond_state), the bond's state:
 //   sep  = X_j - X_i        the reference separation (fixed);
 //   r0   = the bond's rest vector, in the frame of the particles' rotation
 //          offsets: u_ij = r_ij - R(theta_ij) r0_ij with theta_ij the mean
@@ -47,7 +46,7 @@ namespace mpsquake {
 
 /// Per-slot bond state of a scene with failure (see above). All arrays have
 /// slots * stride entries, slot k of particle i at nv.at(k, i) of the
-/// neighbour view the kernels are given with it (slot-major, or blocked).
+/// neighbour view the kernels are given with it.
 template <class Real>
 struct bond_state_view {
   Real* r0x = nullptr;  ///< rest vector (changed by a slip)
@@ -73,20 +72,19 @@ struct bond_state_view {
 };
 
 /// The storage behind a bond_state_view, made from a model's neighbour
-/// table (either layout): r0 = sep = the reference vector, w the weight
-/// exactly as the elastic kernels compute it; `w_initial` keeps the weights
-/// at the start (a broken bond: w_initial > 0, w = 0).
+/// table (either layout of the reference vectors): r0 = sep = the reference
+/// vector, w the weight exactly as the elastic kernels compute it;
+/// `w_initial` keeps the weights at the start (a broken bond: w_initial > 0,
+/// w = 0).
 ///
-/// `block` chooses where slot k of particle i is stored (neighbour_view::
-/// block): 0 slot-major or max_lanes blocked; by default the model's own
-/// layout. `j` holds the model's neighbour
-/// indices in the same layout, and neighbours(m) gives the view to run the
-/// failure kernels with: the model's view with j and block replaced, its
-/// per-slot reference arrays (r0x, r0y, inv_r0, slot-major) cleared, since
-/// the failure kernels take the geometry from this state.
+/// Slot k of particle i is stored where the model's table has it
+/// (slot_index). `j` holds the model's neighbour indices (the failure solver
+/// permutes them when it re-sorts), and neighbours(m) gives the view to run
+/// the failure kernels with: the model's view with j replaced, its per-slot
+/// reference arrays (r0x, r0y, inv_r0) cleared, since the failure kernels
+/// take the geometry from this state.
 template <class Real>
 struct bond_state {
-  std::size_t block = 0;
   int slots = 0;
   avector<index_t<Real>> j;
   /// The run table of j (neighbour_view::runs): rebuild it (compute_runs)
@@ -105,9 +103,7 @@ struct bond_state {
   /// The model's lattice vectors and their 1 / |r0| when it has the lattice
   /// layout ([slots]; else empty): view() hands them to the kernels.
   avector<Real> lat_sepx, lat_sepy, lat_inv_r0;
-  /// In the model's own layout (m.block): m.neighbours() then indexes it too.
-  static bond_state from_model(const model<Real>& m) { return from_model(m, m.block); }
-  static bond_state from_model(const model<Real>& m, std::size_t block);
+  static bond_state from_model(const model<Real>& m);
   bond_state_view<Real> view() {
     bond_state_view<Real> v{r0x.data(), r0y.data(), sepx.data(), sepy.data(), w.data(), inv_r0.data()};
     if (!lat_sepx.empty()) {

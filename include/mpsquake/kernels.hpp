@@ -8,7 +8,9 @@
 //   force_pass:             f_i = sum_j K_ij u_ij - (V d/n0) sum_j (p_i+p_j) w_ij r_ij/|r_ij|^2
 //                           t_i = sum_j 1/2 K_ij r_ij x u_ij                          (Eqs. 8, 9, 12, 14-16)
 //   integrate_pass:         leapfrog v += dt (f/m + g), u += dt v                   (Eqs. 17-20)
-//   force_integrate_pass:   force_pass and integrate_pass fused (the fast path).
+//
+// (the solver runs the faster two-sweep split below, bond_pass and
+// pressure_force_integrate_pass).
 //
 // with u_ij = r_ij - R(theta_ij) r0_ij, c_ij = u_ij . r_ij / |r_ij| (Eqs. 2-4).
 // Normal plus shear force K (u^n + u^s) is K u_ij, and r_ij x u^s = r_ij x u_ij,
@@ -59,15 +61,6 @@ void integrate_pass(isa, const material_view<Real>&, const state_view<Real>&,
                     const state_out<Real>&, const step_params<Real>&,
                     std::size_t begin, std::size_t end);
 
-/// force_pass + integrate_pass in one sweep. If `store` has non-null
-/// pointers the restoring force and torque are also written there.
-template <class Real>
-void force_integrate_pass(isa, const neighbour_view<Real>&, const material_view<Real>&,
-                          const state_view<Real>&, const pair_coeffs<Real>&, const Real* p,
-                          const velocity_view<Real>&, const state_out<Real>&,
-                          const step_params<Real>&, const force_view<Real>& store,
-                          std::size_t begin, std::size_t end);
-
 /// The solver's fast split of the step (two sweeps instead of three
 /// evaluations of the bond kinematics):
 ///   bond_pass:  p_i (Eq. 13) and the elastic part of the pair force and the
@@ -75,9 +68,11 @@ void force_integrate_pass(isa, const neighbour_view<Real>&, const material_view<
 ///               evaluation of each bond's kinematics;
 ///   pressure_force_integrate_pass: adds the pressure force
 ///               -(V d/n0) sum (p_i + p_j) w r_ij/|r_ij|^2 (needs only r_ij)
-///               to `f` and integrates; `store` as in force_integrate_pass.
+///               to `f` and integrates; if `store` has non-null pointers the
+///               complete restoring force and torque are also written there
+///               (the solver passes `f` itself: f^n ends in m.fx, fy, tq).
 /// The sum order differs from force_pass (elastic terms first), so results
-/// agree with force_integrate_pass to round-off, not bitwise.
+/// agree with force_pass + integrate_pass to round-off, not bitwise.
 template <class Real>
 void bond_pass(isa, const neighbour_view<Real>&, const material_view<Real>&,
                const state_view<Real>&, const pair_coeffs<Real>&, Real* p,

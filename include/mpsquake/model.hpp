@@ -92,24 +92,13 @@ struct lattice_spec {
   /// the period with the minimum-image reference vector.
   double period_x = 0;
   double period_y = 0;
-  /// Order of the particles (ignored with tiled storage, which has its own).
+  /// Order of the particles.
   particle_order order = particle_order::rows;
   /// Cells for the Morton order, in units of D (0: one cell per re).
   double cell_over_D = 0;
   /// Use the lattice layout of the neighbour table when every bond is a
   /// lattice vector (see neighbour_view): a quarter of the bytes per slot.
   bool lattice_layout = true;
-  /// Layout of the neighbour table (model::block): max_lanes (the default)
-  /// stores the slots of each block of max_lanes particles together, so a
-  /// batch streams one run per array instead of one per slot; 0 slot-major.
-  std::size_t block = max_lanes;
-  /// Tiled storage (0: off): the lattice is cut into tiles of tile_w x
-  /// tile_h sites, tiles kept where they hold a particle and stored in the
-  /// Morton order of the tiles, sites row-major inside a tile, empty sites
-  /// as inert holes. Most neighbour loads are then contiguous instead of
-  /// gathered. tile_w must be a multiple of max_lanes.
-  int tile_w = 0;
-  int tile_h = 0;
 };
 
 /// Lattice constant n0 (Eq. 11): sum of w over the neighbours of an interior
@@ -133,7 +122,8 @@ std::vector<std::int32_t> row_permutation(std::span<const double> x, std::span<c
 std::vector<std::int32_t> morton_permutation(std::span<const double> x, std::span<const double> y,
                                              double cell);
 
-/// The run table of a neighbour table (neighbour_view::runs), either layout:
+/// The run table of a neighbour table (neighbour_view::runs), either layout
+/// of the reference vectors:
 /// for each group of max_lanes particles and slot k the first neighbour
 /// index when the group's neighbours in slot k are consecutive, else -1.
 template <class Real>
@@ -184,20 +174,15 @@ class model {
   void set_rayleigh(double f1_hz, double f2_hz);
   damping_view<Real> damping();
 
-  // --- neighbour table: entry (k, i) at slot(k, i) (slot-major, or blocked). The
-  // per-slot arrays are always filled (general layout); with lattice_layout
-  // slot k is lattice direction k for every particle and the kernels read
-  // its reference vector from lat_r0x[k], ... instead.
+  // --- neighbour table: entry (k, i) at slot(k, i), blocks of max_lanes
+  // particles with their slots together (slot_index). The per-slot arrays
+  // are always filled (general layout); with lattice_layout slot k is
+  // lattice direction k for every particle and the kernels read its
+  // reference vector from lat_r0x[k], ... instead.
   avector<index_t<Real>> nbr;
   avector<Real> r0x, r0y, inv_r0;
-  /// Where entry (k, i) of nbr, r0x, r0y, inv_r0 lives (neighbour_view::block):
-  /// 0 slot-major, max_lanes blocked. slot(k, i) gives the index.
-  std::size_t block = 0;
-  std::size_t slot(int k, std::size_t i) const noexcept { return slot_index(block, slots, stride, k, i); }
-  /// Re-lays the neighbour table in the layout `b` (0 or max_lanes; throws
-  /// std::invalid_argument otherwise). The kernels give the same bits in
-  /// either.
-  void set_block(std::size_t b);
+  /// Where entry (k, i) of nbr, r0x, r0y, inv_r0 lives.
+  std::size_t slot(int k, std::size_t i) const noexcept { return slot_index(slots, k, i); }
 
  private:
   template <class Dst, class Src, class J>
@@ -207,15 +192,10 @@ class model {
   bool lattice_layout = false;
   avector<Real> lat_r0x, lat_r0y, lat_inv_r0;
 
-  // --- tiled models: holes (empty sites, id -1) among the particles
-  bool tiled = false;
-  std::size_t holes = 0;
-  avector<Real> present;            ///< 1 particle, 0 hole or padding
-  /// see neighbour_view::runs; kept for any order (rebuilt by reorder, set_block)
+  /// see neighbour_view::runs; kept for any order (rebuilt by reorder)
   avector<std::int32_t> runs;
-  /// Real particles (n counts the holes of a tiled model too).
-  std::size_t particles() const noexcept { return n - holes; }
-  bool is_hole(std::size_t i) const noexcept { return id[i] < 0; }
+  /// The particle count (= n).
+  std::size_t particles() const noexcept { return n; }
   /// Rebuilds the run table from the neighbour table.
   void compute_runs() { runs = run_table(neighbours_general()); }
 

@@ -7,10 +7,12 @@
 //  * particle arrays have `stride` entries (a multiple of max_lanes) and are
 //    aligned to array_alignment; entries past the real particles are padding
 //    and must hold inert values: inv_m = inv_i = 0, finite state;
-//  * neighbour tables are slot-major: slot k of particle i lives at
-//    k * stride + i (or blocked, see neighbour_view::block). Every particle has `slots` slots; unused slots point at
-//    the particle itself with r0 = (re, 0) and inv_r0 = 1 / re, which gives
-//    weight w = re/|r0| - 1 = 0 exactly, hence no force and no NaN;
+//  * neighbour tables are blocked: the particles in blocks of max_lanes,
+//    each block holding its slots one after the other, so that slot k of
+//    particle i lives at slot_index(slots, k, i) (see neighbour_view). Every
+//    particle has `slots` slots; unused slots point at the particle itself
+//    with r0 = (re, 0) and inv_r0 = 1 / re, which gives weight
+//    w = re/|r0| - 1 = 0 exactly, hence no force and no NaN;
 //  * the table is a full list: bond (i, j) appears in the slots of i with r0
 //    and in those of j with -r0 (bitwise negation), so each particle sums its
 //    own bonds and no kernel ever writes another particle's data.
@@ -22,14 +24,14 @@
 
 namespace mpsquake {
 
-/// Index of slot k of particle i in a per-slot table of `slots` slots for
-/// `stride` particles: block 0 slot-major (k * stride + i), block max_lanes
-/// blocked (neighbour_view::block).
-inline std::size_t slot_index(std::size_t block, int slots, std::size_t stride, int k,
-                              std::size_t i) noexcept {
-  return block ? (i / max_lanes) * (max_lanes * std::size_t(slots)) + std::size_t(k) * max_lanes +
-                     i % max_lanes
-               : std::size_t(k) * stride + i;
+/// Index of slot k of particle i in a per-slot table of `slots` slots (the
+/// blocked layout, an array of structures of arrays): blocks of max_lanes
+/// consecutive particles, each holding its slots one after the other,
+///   (i / max_lanes) * max_lanes * slots + k * max_lanes + i % max_lanes,
+/// so that a batch streams one contiguous run per array instead of one per
+/// slot.
+inline std::size_t slot_index(int slots, int k, std::size_t i) noexcept {
+  return (i / max_lanes) * (max_lanes * std::size_t(slots)) + std::size_t(k) * max_lanes + i % max_lanes;
 }
 
 /// Bond topology and reference vectors (Eqs. 1, 10). r0 is the reference
@@ -38,7 +40,7 @@ inline std::size_t slot_index(std::size_t block, int slots, std::size_t stride, 
 /// float keeps its resolution far from the origin.
 ///
 /// Two layouts, chosen once per scene:
-///  * general: r0x, r0y, inv_r0 are per-slot arrays (k * stride + i); any
+///  * general: r0x, r0y, inv_r0 are per-slot arrays (at(k, i)); any
 ///    bond set (slipped references, contacts, irregular points);
 ///  * lattice: slot k is lattice direction k for every particle, so the
 ///    reference vector is a per-slot constant (lattice_r0x[k], ...), and only
@@ -56,29 +58,20 @@ struct neighbour_view {
   const Real* lattice_r0x = nullptr;     ///< [slots] lattice layout only
   const Real* lattice_r0y = nullptr;     ///< [slots]
   const Real* lattice_inv_r0 = nullptr;  ///< [slots]
-  /// Optional: 1 for a particle, 0 for a hole (an empty lattice site of a
-  /// tiled model); a bond to a hole has weight 0. nullptr: all present.
-  const Real* present = nullptr;
   /// Optional run table [stride / max_lanes][slots]: the first neighbour
   /// index when the max_lanes particles of a group have consecutive
   /// neighbours j0, j0+1, ... in slot k (then loaded contiguously instead of
   /// gathered), else -1. Never set for a slot pointing at its own group.
   const std::int32_t* runs = nullptr;
-  /// Where slot k of particle i lives: 0 (the default) slot-major,
-  /// k * stride + i; max_lanes: blocked (an array of structures of arrays),
-  /// blocks of max_lanes consecutive particles, each holding its slots one
-  /// after the other,
-  ///   (i / max_lanes) * max_lanes * slots + k * max_lanes + i % max_lanes,
-  /// so that a batch streams one contiguous run per array instead of one
-  /// per slot. j and every per-slot array read with this view (r0x, r0y,
-  /// inv_r0, a failure scene's bond state) follow it. No other value.
-  std::size_t block = 0;
+  /// Where slot k of particle i lives: slot_index(slots, k, i), the blocked
+  /// layout. j and every per-slot array read with this view (r0x, r0y,
+  /// inv_r0, a failure scene's bond state) follow it.
   /// First entry of particle i (slot 0); slot k is at slot_base(i) + k * slot_step().
   std::size_t slot_base(std::size_t i) const noexcept {
-    return block ? (i / max_lanes) * (max_lanes * std::size_t(slots)) + i % max_lanes : i;
+    return (i / max_lanes) * (max_lanes * std::size_t(slots)) + i % max_lanes;
   }
-  std::size_t slot_step() const noexcept { return block ? max_lanes : stride; }
-  std::size_t at(int k, std::size_t i) const noexcept { return slot_index(block, slots, stride, k, i); }
+  static constexpr std::size_t slot_step() noexcept { return max_lanes; }
+  std::size_t at(int k, std::size_t i) const noexcept { return slot_index(slots, k, i); }
   /// The neighbour in slot k of particle i: j[at(k, i)], taken from the run
   /// table where the group's slot is a run (a small table instead of the
   /// index stream; the same value).

@@ -268,14 +268,13 @@ TEST_CASE("re-sorting the particles (row or Morton order) changes no bit of the 
 }
 
 TEST_CASE("the failure step is bitwise the same for 1, 2 and 4 threads and the serial executor, "
-          "for the slot-major and blocked bond tables, and for the fused and separate pressure "
-          "and force passes",
+          "and for the fused and separate pressure and force passes",
           "[determinism]") {
   // a weak block falling onto a frictional plane and breaking: bonds break
   // and slip, contacts form, the plane wall acts, the particles are re-sorted
   const lattice_spec s = soil_block(12, 6, 2e3, 25);
   struct variant {
-    std::size_t block = max_lanes, grain = 64;  // grain 64: several blocks per thread
+    std::size_t grain = 64;  // grain 64: several blocks per thread
     bool fused = true;
     std::size_t fused_block = 256;
   };
@@ -286,7 +285,6 @@ TEST_CASE("the failure step is bitwise the same for 1, 2 and 4 threads and the s
     failure_solver_options o;
     o.grain = va.grain;
     o.resort_over_D = 1.0;
-    o.bond_block = va.block;
     o.fused = va.fused;
     o.fused_block = va.fused_block;
     failure_solver<double> sol(m, 0.5 * lim.dt_limit, lim, ex, o);
@@ -321,17 +319,6 @@ TEST_CASE("the failure step is bitwise the same for 1, 2 and 4 threads and the s
     std::vector<double> got;
     run(ex, got);
     INFO(t << " threads");
-    REQUIRE(got.size() == ref.size());
-    CHECK(std::memcmp(got.data(), ref.data(), got.size() * sizeof(double)) == 0);
-  }
-  // the bond tables slot-major
-  for (std::size_t block : {std::size_t(0)}) {
-    tbb_executor ex(2);
-    std::vector<double> got;
-    variant va;
-    va.block = block;
-    run(ex, got, va);
-    INFO("bond_block " << block);
     REQUIRE(got.size() == ref.size());
     CHECK(std::memcmp(got.data(), ref.data(), got.size() * sizeof(double)) == 0);
   }

@@ -6,7 +6,8 @@
 #   determinism   state hash across executors, threads, grains, reorder and isas
 #   stability     estimate_stable_dt against the empirical limit, refusal of large steps
 #   model         lattice counts, n0, Morton order, reorder, bad-input errors
+#   order         rows and Morton order (and no run table) give bitwise the same state
 #   damping       Rayleigh damping: twins, modal decay ratio, damped stable step
-foreach(_t simd_twins invariants patch conservation determinism stability model tiled damping)
+foreach(_t simd_twins invariants patch conservation determinism stability model order damping)
   mpsquake_add_test(NAME kernels_${_t} LABELS unit SOURCES test_${_t}.cpp TIMEOUT 300)
 endforeach()

@@ -109,12 +109,13 @@ void forces_full(model<Real>& m, isa k) {
 
 /// One leapfrog step through the public kernels (no dt check: the stability
 /// tests need steps above the limit).
+/// (pressure, force into m.fx, fy, tq, integrate: bitwise the fused
+/// force-integrate kernel this used before issue 13 removed it).
 template <class Real>
 void raw_step(model<Real>& m, isa k, Real dt) {
-  pressure_full(m, k);
-  force_integrate_pass<Real>(k, m.neighbours(), m.material_data(), m.state(), m.coeffs(),
-                             m.p.data(), m.velocities(), m.next_state(), step_params<Real>{dt},
-                             force_view<Real>{}, 0, m.stride);
+  forces_full(m, k);
+  integrate_pass<Real>(k, m.material_data(), m.state(), m.forces(), m.velocities(), m.next_state(),
+                       step_params<Real>{dt}, 0, m.stride);
   m.swap_state();
 }
 

@@ -294,7 +294,7 @@ TEST_CASE("(d) without damping the solver runs the elastic kernels", "[damping][
   elastic_solver<double> sa(a, 0.5 * est.dt_limit, est, ex);
   sa.step(50);
   for (int q = 0; q < 50; ++q) raw_step(b, best_isa(), 0.5 * est.dt_limit);
-  // raw_step (kt_common) is force_integrate; the solver's split sums in
+  // raw_step (kt_common) is force_pass + integrate_pass; the solver's split sums in
   // another order: the same to round-off, not bitwise
   double du = 0, u = 0;
   for (std::size_t i = 0; i < a.n; ++i) {

@@ -2,8 +2,7 @@
 // solver on a ~5k-particle two-material body with a random initial state is
 // the same for the serial executor, for oneTBB with 1, 2 and 4 threads, for
 // different grain sizes, for an executor that runs the chunks in reverse
-// order, for repeated runs, with the forces stored or not, after
-// model::reorder with a random permutation, and for every available
+// order, for repeated runs, after model::reorder with a random permutation, and for every available
 // instruction set (every SIMD kernel equals its scalar twin bit for bit).
 // Float and double.
 #include <catch2/catch.hpp>
@@ -117,11 +116,6 @@ void determinism() {
       expect(w.c_str(), run(base, est, dt, tbb, og));
       expect((w + ", repeated").c_str(), run(base, est, dt, tbb, og));
     }
-  }
-  {
-    solver_options og = opt;
-    og.store_forces = true;
-    expect("forces stored", run(base, est, dt, serial, og));
   }
   // a random permutation of the particles: the hash is in identity order
   for (int trial = 0; trial < 2; ++trial) {

@@ -98,7 +98,6 @@ TEMPLATE_TEST_CASE("lattice generation: counts, slots, materials, bonds", "[mode
   }
   SECTION("wave-slope scene at D = 2") {
     lattice_spec s = wave_slope_spec(2, 2.1);
-    s.tile_w = s.tile_h = 0;  // the plain storage: n counts particles only
     model<Real> m = build_lattice<Real>(s);
     std::printf("  wave-slope D = 2: %zu particles, %d slots (re 2.1), %zu bonds\n", m.n, m.slots,
                 m.bond_count());
@@ -123,7 +122,6 @@ TEMPLATE_TEST_CASE("lattice generation: counts, slots, materials, bonds", "[mode
     CHECK(count[0] == m.n - count[1] - count[2]);
     if constexpr (sizeof(Real) == 4) {
       const model<Real> m3 = build_lattice<Real>(wave_slope_spec(2, 3.1));  // row order (default)
-      CHECK(!m3.tiled);
       CHECK(m3.order == particle_order::rows);
       CHECK(m3.particles() == 67540);
       CHECK(m3.slots == 28);

@@ -1,6 +1,7 @@
 // The xsimd kernels (every available instruction set; pressure_pass,
-// force_pass, integrate_pass, force_integrate_pass, and the solver's split
-// bond_pass + pressure_force_integrate_pass) against the scalar reference twin, on an irregular two-material body with random displacements,
+// force_pass, integrate_pass, and the solver's split bond_pass +
+// pressure_force_integrate_pass) against the scalar reference twin, on an
+// irregular two-material body with random displacements,
 // rotations (some up to +-3 rad) and velocities; and partial ranges against
 // the full range.
 //
@@ -104,12 +105,9 @@ void twins_for(double re, layout lay) {
   buffers<Real> ref(S);
   pressure_pass<Real>(isa::scalar, nv, mv, sv, pc, ref.p.data(), 0, S);
   force_pass<Real>(isa::scalar, nv, mv, sv, pc, ref.p.data(), ref.f(), 0, S);
-  buffers<Real> ref_int(S), ref_fi(S);
+  buffers<Real> ref_int(S);
   ref_int.set_v(m);
   integrate_pass<Real>(isa::scalar, mv, sv, ref.f(), ref_int.v(), ref_int.out(), sp, 0, S);
-  ref_fi.set_v(m);
-  force_integrate_pass<Real>(isa::scalar, nv, mv, sv, pc, ref.p.data(), ref_fi.v(), ref_fi.out(),
-                             sp, ref_fi.f(), 0, S);
 
   // the solver's two-sweep split: bond_pass (p and the elastic part of f),
   // then pressure_force_integrate_pass (adds the pressure force, integrates)
@@ -120,20 +118,6 @@ void twins_for(double re, layout lay) {
                                       ref_pi.v(), ref_pi.out(), sp, ref_pi.f(), 0, S);
   // same pressure as the pressure pass (same sum), bitwise
   for (std::size_t i = 0; i < S; ++i) REQUIRE(same_bits(ref_b.p[i], ref.p[i]));
-
-  // the fused kernel stores exactly the force of the force pass
-  for (std::size_t i = 0; i < S; ++i) {
-    REQUIRE(same_bits(ref_fi.fx[i], ref.fx[i]));
-    REQUIRE(same_bits(ref_fi.fy[i], ref.fy[i]));
-    REQUIRE(same_bits(ref_fi.tq[i], ref.tq[i]));
-  }
-  // and the same state as force_pass + integrate_pass
-  for (std::size_t i = 0; i < S; ++i) {
-    REQUIRE(same_bits(ref_fi.vx[i], ref_int.vx[i]));
-    REQUIRE(same_bits(ref_fi.ux[i], ref_int.ux[i]));
-    REQUIRE(same_bits(ref_fi.qs[i], ref_int.qs[i]));
-    REQUIRE(same_bits(ref_fi.qc[i], ref_int.qc[i]));
-  }
 
   // round-off scales
   std::vector<double> sp_(S, 0), sf(S, 0), st(S, 0), sv_(S, 0), svo(S, 0), su(S, 0), sth(S, 0),
@@ -227,15 +211,6 @@ void twins_for(double re, layout lay) {
     integrate_pass<Real>(k, mv, sv, ref.f(), bi.v(), bi.out(), sp, 0, S);
     check_state(bi, ref_int, "integrate_pass");
 
-    // --- fused force + integrate, with and without storing the force
-    buffers<Real> bf(S);
-    bf.set_v(m);
-    force_integrate_pass<Real>(k, nv, mv, sv, pc, ref.p.data(), bf.v(), bf.out(), sp, bf.f(), 0, S);
-    check_state(bf, ref_fi, "force_integrate");
-    const cmp_stats sfx = compare(bf.fx, ref.fx, sf, tol_sum, "stored fx", nm);
-    const cmp_stats stq = compare(bf.tq, ref.tq, st, tol_sum, "stored tq", nm);
-    CHECK(sfx.all_bitwise());
-    CHECK(stq.all_bitwise());
     // --- bond_pass (p, elastic force and torque) and pressure_force_integrate_pass
     {
       buffers<Real> bb(S);
@@ -284,18 +259,6 @@ void twins_for(double re, layout lay) {
         REQUIRE(same_bits(bq.qs[i], bp.qs[i]));
       }
     }
-
-    buffers<Real> bn(S);
-    bn.set_v(m);
-    force_integrate_pass<Real>(k, nv, mv, sv, pc, ref.p.data(), bn.v(), bn.out(), sp,
-                               force_view<Real>{}, 0, S);
-    for (std::size_t i = 0; i < S; ++i) {
-      REQUIRE(same_bits(bn.vx[i], bf.vx[i]));
-      REQUIRE(same_bits(bn.om[i], bf.om[i]));
-      REQUIRE(same_bits(bn.ux[i], bf.ux[i]));
-      REQUIRE(same_bits(bn.qs[i], bf.qs[i]));
-      REQUIRE(std::isnan(bn.fx[i]));  // nothing stored
-    }
   }
 }
 
@@ -324,12 +287,9 @@ void ranges_for(double re, layout lay) {
     buffers<Real> full(S);
     pressure_pass<Real>(k, nv, mv, sv, pc, full.p.data(), 0, S);
     force_pass<Real>(k, nv, mv, sv, pc, full.p.data(), full.f(), 0, S);
-    buffers<Real> full_i(S), full_fi(S);
+    buffers<Real> full_i(S);
     full_i.set_v(m);
     integrate_pass<Real>(k, mv, sv, full.f(), full_i.v(), full_i.out(), sp, 0, S);
-    full_fi.set_v(m);
-    force_integrate_pass<Real>(k, nv, mv, sv, pc, full.p.data(), full_fi.v(), full_fi.out(), sp,
-                               full_fi.f(), 0, S);
     buffers<Real> full_b(S), full_pi(S);
     bond_pass<Real>(k, nv, mv, sv, pc, full_b.p.data(), full_b.f(), 0, S);
     full_pi.set_v(m);
@@ -347,16 +307,12 @@ void ranges_for(double re, layout lay) {
       for (std::size_t c = 0; c + 1 < cuts.size(); ++c) chunks.push_back({cuts[c], cuts[c + 1]});
       std::shuffle(chunks.begin(), chunks.end(), rng);
 
-      buffers<Real> part(S), part_i(S), part_fi(S);
+      buffers<Real> part(S), part_i(S);
       part_i.set_v(m);
-      part_fi.set_v(m);
       for (auto [b, e] : chunks) pressure_pass<Real>(k, nv, mv, sv, pc, part.p.data(), b, e);
       for (auto [b, e] : chunks) force_pass<Real>(k, nv, mv, sv, pc, full.p.data(), part.f(), b, e);
       for (auto [b, e] : chunks)
         integrate_pass<Real>(k, mv, sv, full.f(), part_i.v(), part_i.out(), sp, b, e);
-      for (auto [b, e] : chunks)
-        force_integrate_pass<Real>(k, nv, mv, sv, pc, full.p.data(), part_fi.v(), part_fi.out(),
-                                   sp, part_fi.f(), b, e);
       buffers<Real> part_b(S), part_pi(S);
       part_pi.set_v(m);
       for (auto [b, e] : chunks) bond_pass<Real>(k, nv, mv, sv, pc, part_b.p.data(), part_b.f(), b, e);
@@ -369,18 +325,14 @@ void ranges_for(double re, layout lay) {
         REQUIRE(same_bits(part.fx[i], full.fx[i]));
         REQUIRE(same_bits(part.fy[i], full.fy[i]));
         REQUIRE(same_bits(part.tq[i], full.tq[i]));
-        for (auto [x, y] : {std::pair{&part_i, &full_i}, {&part_fi, &full_fi}}) {
-          REQUIRE(same_bits(x->vx[i], y->vx[i]));
-          REQUIRE(same_bits(x->vy[i], y->vy[i]));
-          REQUIRE(same_bits(x->om[i], y->om[i]));
-          REQUIRE(same_bits(x->ux[i], y->ux[i]));
-          REQUIRE(same_bits(x->uy[i], y->uy[i]));
-          REQUIRE(same_bits(x->th[i], y->th[i]));
-          REQUIRE(same_bits(x->qs[i], y->qs[i]));
-          REQUIRE(same_bits(x->qc[i], y->qc[i]));
-        }
-        REQUIRE(same_bits(part_fi.fx[i], full_fi.fx[i]));
-        REQUIRE(same_bits(part_fi.tq[i], full_fi.tq[i]));
+        REQUIRE(same_bits(part_i.vx[i], full_i.vx[i]));
+        REQUIRE(same_bits(part_i.vy[i], full_i.vy[i]));
+        REQUIRE(same_bits(part_i.om[i], full_i.om[i]));
+        REQUIRE(same_bits(part_i.ux[i], full_i.ux[i]));
+        REQUIRE(same_bits(part_i.uy[i], full_i.uy[i]));
+        REQUIRE(same_bits(part_i.th[i], full_i.th[i]));
+        REQUIRE(same_bits(part_i.qs[i], full_i.qs[i]));
+        REQUIRE(same_bits(part_i.qc[i], full_i.qc[i]));
         REQUIRE(same_bits(part_b.p[i], full_b.p[i]));
         REQUIRE(same_bits(part_b.fx[i], full_b.fx[i]));
         REQUIRE(same_bits(part_b.fy[i], full_b.fy[i]));
@@ -402,8 +354,7 @@ void ranges_for(double re, layout lay) {
     const avector<Real> vx0 = sub.vx;
     pressure_pass<Real>(k, nv, mv, sv, pc, sub.p.data(), b, e);
     force_pass<Real>(k, nv, mv, sv, pc, full.p.data(), sub.f(), b, e);
-    force_integrate_pass<Real>(k, nv, mv, sv, pc, full.p.data(), sub.v(), sub.out(), sp,
-                               force_view<Real>{}, b, e);
+    integrate_pass<Real>(k, mv, sv, full.f(), sub.v(), sub.out(), sp, b, e);
     buffers<Real> sub2(S);
     sub2.set_v(m);
     bond_pass<Real>(k, nv, mv, sv, pc, sub2.p.data(), sub2.f(), b, e);

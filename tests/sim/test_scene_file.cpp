@@ -164,15 +164,11 @@ TEST_CASE("cases/wave-slope.toml is wave_slope_spec(2, 2.1) field by field", "[s
   CHECK(s.period_y == ref.period_y);
   CHECK(s.cell_over_D == ref.cell_over_D);
   CHECK(s.lattice_layout == ref.lattice_layout);
-  // storage is the driver's choice: the scene leaves it at the defaults
-  CHECK(s.tile_w == 0);
-  CHECK(s.tile_h == 0);
 }
 
 TEST_CASE("cases/wave-slope.toml builds the particles of wave_slope_spec", "[scene]") {
   const scene sc = load_scene(cases / "wave-slope.toml");
-  lattice_spec ref = wave_slope_spec(2, 2.1);
-  ref.tile_w = ref.tile_h = 0;
+  const lattice_spec ref = wave_slope_spec(2, 2.1);
   const model<float> a = build_lattice<float>(sc.lattice);
   const model<float> b = build_lattice<float>(ref);
   CHECK(a.n > 60000);

@@ -68,12 +68,6 @@ struct failure_solver_options {
   /// particle keeps its slots in their order, so the sums are the same bits.
   double resort_over_D = 4.0;
   double max_speed = 0;                 ///< m/s; 0: 100 x the largest Vp
-  /// Layout of the solver's bond tables (bond_state, neighbour_view::block):
-  /// max_lanes (blocks of max_lanes particles with their slots together)
-  /// or 0 (slot-major). Invisible in the
-  /// results (the same sums in the same order); the blocked layout streams
-  /// one run per array instead of one per slot.
-  std::size_t bond_block = max_lanes;
   /// Run the pressure, force and contact passes as one sweep: each task
   /// computes the pressure of its particles block by block and, lagging by
   /// the neighbour reach (bond_state::reach), the forces and contacts of
@@ -189,7 +183,7 @@ class failure_solver {
 
   bond_state_view<Real> bonds();
   /// The neighbour view the bond state is laid out in (slot k of particle i
-  /// at bond_neighbours().at(k, i); see failure_solver_options::bond_block).
+  /// at bond_neighbours().at(k, i), the model's blocked layout).
   neighbour_view<Real> bond_neighbours() const { return bonds_.neighbours(m_); }
   contact_view<Real> contacts();
   strength_view<Real> strength() const;
@@ -234,7 +228,7 @@ class failure_solver {
   failure_stats stats_;
   failure_timings timings_;
   double max_speed_ = 0;
-  // bond state and neighbour indices, in the layout of opt_.bond_block
+  // bond state and neighbour indices, in the model's blocked layout
   mpsquake::bond_state<Real> bonds_;
   // per particle
   avector<Real> coh_, tanphi_, mass_, slipped_, broken_;

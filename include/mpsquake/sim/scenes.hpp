@@ -10,9 +10,9 @@ namespace mpsquake {
 /// for x <= 600, 1:1 face to the toe (761, 100), plain y = 100; layers rock
 /// (y < 40), ground (40 <= y < 100), soft ground (y >= 100), seed Table 1.
 /// Materials: 0 soft ground, 1 ground, 2 rock. Stored in row order
-/// (lattice_spec::order), the fastest storage measured for this scene: 2.2x
-/// the tiled storage (64 x 4) on 1 thread, 1.8x on 2 (BM_ElasticStepLayout,
-/// bench/results/row_order_2026-12-17.txt).
+/// (lattice_spec::order), the fastest storage measured for this scene
+/// (BM_ElasticStepLayout, bench/results/row_order_2026-12-17.txt; the tiled
+/// storage that lost to it: bench/README.md, "Variants that lost").
 lattice_spec wave_slope_spec(double D = 2, double re_over_D = 2.1);
 
 /// The whole wave-slope case as a scene: the lattice above with the damping
@@ -29,11 +29,5 @@ scene wave_slope_scene(double D = 2, double uniform_h = -1, double re_over_D = 2
 /// "surface" at the top. Note that the lattice rows (centres D/2 + j D
 /// inside the domain) represent a column of rows x D: 262 m at D = 2 m.
 scene column_1d_scene(double D = 2, int width = 8, double re_over_D = 2.1);
-
-/// Tile shape for tiled storage (run_options::tiled), the best of the tile
-/// shapes measured on the wave-slope lattice (64 x 4: 7 % holes, 82 % of the
-/// neighbour loads contiguous); row order is faster still (above).
-inline constexpr int default_tile_w = 64;
-inline constexpr int default_tile_h = 4;
 
 }  // namespace mpsquake

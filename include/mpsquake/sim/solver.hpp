@@ -33,7 +33,6 @@ namespace mpsquake {
 struct solver_options {
   isa kernels = best_isa();
   std::size_t grain = 1024;  ///< particles per task (a multiple of max_lanes)
-  bool store_forces = true;  ///< (always: the restoring force of each step ends in m.fx, fy, tq)
 };
 
 /// Dashpots with 2E input (Eqs. 21-24) on a set of particles, e.g. the base

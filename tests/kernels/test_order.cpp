@@ -1,7 +1,8 @@
-// Tiled storage (lattice_spec::tile_w, tile_h): holes among the particles,
-// contiguous neighbour runs. The physics must not notice: the same scene
-// stored tiled and untiled gives bitwise the same state by identity, on
-// every instruction set, and the holes never move or carry load.
+// Particle order (lattice_spec::order, rows or Morton) and the run table
+// (neighbour_view::runs): the physics must not notice. The same scene stored
+// in row and in Morton order gives bitwise the same state by identity, on
+// every instruction set, and so does the row order with its run table
+// cleared (every neighbour gathered).
 #include <catch2/catch.hpp>
 
 #include <random>
@@ -17,8 +18,8 @@ template <class Real>
 void randomise(model<Real>& m, unsigned seed) {
   std::mt19937 g(seed);
   std::uniform_real_distribution<double> U(-1, 1);
-  // by identity, so both storages get the same state
-  for (std::size_t id = 0; id < m.particles(); ++id) {
+  // by identity, so both orders get the same state
+  for (std::size_t id = 0; id < m.n; ++id) {
     const std::size_t i = std::size_t(m.index_of_id[id]);
     m.set_displacement(i, 1e-3 * U(g), 1e-3 * U(g), 1e-3 * U(g));
     m.vx[i] = Real(1e-2 * U(g));
@@ -26,11 +27,11 @@ void randomise(model<Real>& m, unsigned seed) {
     m.om[i] = Real(1e-2 * U(g));
   }
 }
-// 200 undamped steps at half the stable step `est` (the same for every storage)
+// 200 undamped steps at half the stable step `est` (the same for every order)
 template <class Real>
 void step_200(model<Real>& m, isa k, const dt_estimate& est) {
   serial_executor ex;
-  elastic_solver<Real> sol(m, 0.5 * est.dt_limit, est, ex, {k, 16, true});
+  elastic_solver<Real> sol(m, 0.5 * est.dt_limit, est, ex, {k, 16});
   sol.step(200);
 }
 // the same random state (by identity) in a and b, then 200 steps each at the
@@ -46,55 +47,12 @@ dt_estimate randomise_and_step(model<Real>& a, model<Real>& b, unsigned seed, is
 }
 }  // namespace
 
-TEMPLATE_TEST_CASE("tiled and untiled storage give bitwise the same state by id", "[tiled]",
-                   float, double) {
-  using Real = TestType;
-  for (double q : {2.1, 3.1})
-    for (isa k : available_isas()) {
-      lattice_spec s = wave_slope_spec(16, q);  // ~1,000 particles, same shape and layers
-      s.tile_w = s.tile_h = 0;
-      model<Real> a = build_lattice<Real>(s);
-      REQUIRE(!a.tiled);
-      s.tile_w = 16;
-      s.tile_h = 4;
-      model<Real> b = build_lattice<Real>(s);
-      REQUIRE(b.tiled);
-      REQUIRE(b.particles() == a.n);
-      REQUIRE(b.holes > 0);
-      std::size_t runs = 0;
-      for (auto r : b.runs) runs += r >= 0;
-      INFO("re " << q << " isa " << isa_name(k) << ": " << b.holes << " holes, "
-                 << 100.0 * double(runs) / double(b.runs.size()) << " % contiguous runs");
-      CHECK(runs > 0);
-      const dt_estimate est = randomise_and_step(a, b, 7, k);
-      CHECK(state_hash(a) == state_hash(b));
-      std::size_t same = 0;
-      for (std::size_t id = 0; id < a.n; ++id) {
-        const auto i = std::size_t(a.index_of_id[id]), j = std::size_t(b.index_of_id[id]);
-        same += a.state().ux[i] == b.state().ux[j] && a.state().uy[i] == b.state().uy[j] &&
-                a.state().th[i] == b.state().th[j] && a.fx[i] == b.fx[j] && a.tq[i] == b.tq[j];
-      }
-      CHECK(same == a.n);
-      // holes stay put and carry nothing
-      for (std::size_t i = 0; i < b.n; ++i)
-        if (b.is_hole(i)) {
-          REQUIRE(b.state().ux[i] == 0);
-          REQUIRE(b.state().th[i] == 0);
-          REQUIRE(b.p[i] == 0);
-        }
-      // the estimate of the stable step sees the same system
-      const dt_estimate eb = estimate_stable_dt(b);
-      CHECK(eb.omega_max == Approx(est.omega_max).epsilon(1e-3));
-    }
-}
-
 TEMPLATE_TEST_CASE("row and Morton order give bitwise the same state by id; the runs are used",
-                   "[tiled][order][runs]", float, double) {
+                   "[order][runs]", float, double) {
   using Real = TestType;
   for (double q : {2.1, 3.1})
     for (isa k : available_isas()) {
       lattice_spec s = wave_slope_spec(16, q);
-      s.tile_w = s.tile_h = 0;
       s.order = particle_order::morton;
       model<Real> a = build_lattice<Real>(s);
       REQUIRE(a.order == particle_order::morton);
@@ -125,11 +83,4 @@ TEMPLATE_TEST_CASE("row and Morton order give bitwise the same state by id; the 
       step_200(c, k, est);
       CHECK(state_hash(c) == state_hash(b));
     }
-}
-
-TEST_CASE("tile sizes are validated", "[tiled]") {
-  lattice_spec s = wave_slope_spec(16, 2.1);
-  s.tile_w = 10;  // not a multiple of the 16-lane padding
-  s.tile_h = 4;
-  CHECK_THROWS_WITH(build_lattice<double>(s), Catch::Contains("lattice.tile"));
 }
