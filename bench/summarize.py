@@ -156,9 +156,12 @@ def main():
     w("")
 
     # ---- kernels
+    # force_integrate_pass: removed in issue 13, still in older JSON runs
+    kern_order = ["pressure_pass", "force_pass", "integrate_pass", "force_integrate_pass",
+                  "bond_pass", "pressure_force_integrate_pass"]
     kern_rows = sorted({"/".join(n.split("/")[1:4]) for n in per if n.startswith("BM_Kernel/")},
-                       key=lambda s: (["pressure_pass", "force_pass", "integrate_pass", "force_integrate_pass",
-                                       "bond_pass", "pressure_force_integrate_pass"].index(s.split("/")[0]),
+                       key=lambda s: (kern_order.index(s.split("/")[0]) if s.split("/")[0] in kern_order
+                                      else len(kern_order), s.split("/")[0],
                                       s.split("/")[1],
                                       ["scalar", "sse2", "avx2", "avx512"].index(s.split("/")[2])))
     if kern_rows:
@@ -223,7 +226,8 @@ def main():
     else:
         w("LAMMPS: not run (bench/lammps/run_lammps.sh absent, or LAMMPS=0).\n")
 
-    # ---- alternatives
+    # ---- alternatives (BM_AltStep, BM_FusedStep, BM_LayoutStep: the prototypes of the
+    # former bench/alt, removed in issue 13; still summarised from older JSON runs)
     alts = [n for n in per if n.startswith(("BM_ElasticStepLayout/", "BM_AltStep/", "BM_FusedStep/", "BM_LayoutStep/"))]
     if alts:
         w("## Step designs, double, best isa (particle-steps/s; ratio to BM_ElasticStep/double of the same thread count)\n")

@@ -65,7 +65,7 @@ struct elastic_simd {
   // 2-core EPYC of bench/results (Zen 4) vgatherqpd zmm takes 4.7-7.5 ns for
   // 8 L1-resident doubles, the scalar loads 2.5-2.8 ns (16 floats: 6.7 vs
   // 4.9 ns; AVX2, 8 floats: 4.4 vs 2.2 ns), and the elastic step runs 1.2 to
-  // 1.5 times faster (bench/results/elastic_step_2026-12-16.md). Data
+  // 1.5 times faster (bench/results/epyc-2c-avx512/2026-12-16-elastic-step/elastic_step_2026-12-16.md). Data
   // movement only: the same values as any gather.
   MPSQUAKE_ALWAYS_INLINE static B gather(const Real* a, const index_t<Real>* j) {
 #if defined(__AVX512F__)

@@ -7,7 +7,9 @@
 One row of axes per receiver, horizontal (ax) and vertical (ay) side by
 side. --ref overlays a reference CSV of the same column layout
 (t,<name>_ax,<name>_ay,...; '#' lines are comments), e.g.
-/work/shared/refs/wave-slope-uniform5_fem-h2.csv; receivers are matched by
+tests/data/refs/wave-slope-uniform5_fem-h1.csv, the FEM reference of
+cases/wave-slope-uniform5.toml (compare a run of that case with it, not one
+of the layered cases/wave-slope.toml); receivers are matched by
 name, and for each matched component the NRMSE of the run against the
 reference, ||a - a_ref||_2 / ||a_ref||_2 over the reference samples inside
 the run's time span (the run linearly interpolated onto them), is shown in

@@ -2,7 +2,7 @@
 """Write a CalculiX (ccx 2.20) input deck of the wave-slope scene.
 
 The scene is /work/shared/cases/wave-slope.md in the variant of
-/work/shared/refs/README.md: Rayleigh damping h = 5 % in all three layers
+tests/data/refs/README.md: Rayleigh damping h = 5 % in all three layers
 (CalculiX's Rayleigh damping is one global pair ALPHA, BETA, so the
 layer-wise 7/3/3 % case cannot be expressed). Plane strain, SI units, unit
 thickness.

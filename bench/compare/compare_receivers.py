@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Compare two receiver CSVs of the wave-slope layout (B is the reference).
 
-Layout (as /work/shared/refs/wave-slope-uniform5_fem-h2.csv): '#' comment
+Layout (as tests/data/refs/wave-slope-uniform5_fem-h1.csv): '#' comment
 lines, a header `t,<receiver>_ax,<receiver>_ay,...`, then one row per time.
 B is interpolated linearly onto A's times within the span both cover. Per
 receiver and component:

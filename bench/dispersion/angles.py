@@ -8,7 +8,7 @@ consistent mass) of the FEM reference, for the wave-slope case's soft ground
   /usr/bin/python3 bench/dispersion/angles.py [--re 2.1]
 
 The MPS column at 0 degrees equals lattice_plane_wave_speed (sim/
-verification_lattice.cpp, bench/results/dispersion_modecheck.csv,
+verification_lattice.cpp, bench/results/epyc-2c-avx512/2026-12-14-dispersion/dispersion_modecheck.csv,
 lattice_speed_semidiscrete): 593.3035 and 1436.2069 m/s at 20 ppw. No time
 integration (semi-discrete).
 """

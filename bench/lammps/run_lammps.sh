@@ -4,7 +4,7 @@
 # per configuration to the output file.
 #
 # Usage: bench/lammps/run_lammps.sh [OUTPUT.csv]
-#   OUTPUT.csv  default: <repo>/bench/results/lammps_<hostname>.csv
+#   OUTPUT.csv  default: <repo>/bench/results/<hostname>/<date>-lammps/lammps_<hostname>.csv
 #               (created with a header if new; rows are appended)
 # Environment knobs (defaults in brackets):
 #   NSTEPS [2000]   timed steps per run
@@ -18,7 +18,7 @@ set -euo pipefail
 HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 ROOT=$(cd "$HERE/../.." && pwd)
 HOST=$(hostname)
-OUT=${1:-$ROOT/bench/results/lammps_${HOST}.csv}
+OUT=${1:-$ROOT/bench/results/${HOST}/$(date -u +%F)-lammps/lammps_${HOST}.csv}
 NSTEPS=${NSTEPS:-2000}
 REPEATS=${REPEATS:-3}
 D=${D:-2}

@@ -5,14 +5,17 @@ spacings, precisions and time-step factors.
 For every run it records wall time (time stepping only, and setup), the
 particle-steps per second, and the error:
   wave-slope  cases/wave-slope-uniform5.toml against the FEM reference
-              (shared/refs/wave-slope-uniform5_fem-h2.csv): NRMSE at the
+              of the same case (--ref, default
+              tests/data/refs/wave-slope-uniform5_fem-h1.csv, the 1 m mesh to
+              judge against; the records up to 2026-12-17 used the 2 m mesh,
+              tests/data/refs/wave-slope-uniform5_fem-h2.csv): NRMSE at the
               slope top (ax, ay) and the worst receiver;
   column-1d   cases/column-1d.toml against the exact Haskell-Thomson surface
               response of the stated column (161 / 60 / 40 m, Rayleigh
               damping as complex modulus and density): NRMSE of ax and ay.
 Writes a CSV table, a Markdown table and a plot (wall time against error).
 
-  /usr/bin/python3 bench/speed_error/speed_vs_error.py --out bench/results/speed_error \
+  /usr/bin/python3 bench/speed_error/speed_vs_error.py --out bench/results/<machine>/<date>-speed-error \
       [--D 4 2 1] [--precision double float] [--dt-factor 0.9 0.45] [--threads 2]
 """
 import argparse
@@ -115,7 +118,7 @@ def main():
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--append", action="store_true", help="add to the runs already in OUT/speed_error.json")
     ap.add_argument("--tables-only", action="store_true", help="no runs: tables and plot from OUT/speed_error.json")
-    ap.add_argument("--ref", default=os.path.join(ROOT, "..", "shared", "refs", "wave-slope-uniform5_fem-h2.csv"))
+    ap.add_argument("--ref", default=os.path.join(ROOT, "tests", "data", "refs", "wave-slope-uniform5_fem-h1.csv"))
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     rows = []
@@ -187,7 +190,7 @@ def main():
                                 fontsize=7, xytext=(3, 3), textcoords="offset points")
         ax.set_xlabel("wall time of the time stepping (s), 2 threads")
         ax.set_ylabel("NRMSE (%), worse of ax, ay" + (" at the slope top" if case == "wave-slope" else " at the surface"))
-        ax.set_title(case + (" (5 % damping) vs FEM h = 2 m" if case == "wave-slope" else " vs Haskell-Thomson"))
+        ax.set_title(case + (f" (5 % damping) vs {os.path.basename(a.ref)}" if case == "wave-slope" else " vs Haskell-Thomson"))
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)
     fig.tight_layout()

@@ -7,7 +7,7 @@
 #   both      the case as specified
 # Prints steps, wall time and particle-steps/s of each; the step count differs
 # (damping lowers the stable step), the cost per step is in the rate.
-#   bash bench/wave_slope/cost.sh [D] [T] [precision] > bench/results/wave-slope/cost_D2_double.txt
+#   bash bench/wave_slope/cost.sh [D] [T] [precision] > bench/results/<machine>/<date>-wave-slope-cost/cost_D2_double.txt
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 D=${1:-2}

@@ -6,7 +6,7 @@
 # mass) over [0, 1] s. Skipped (exit 77) when ccx is not installed.
 #
 # NRMSE bounds, per receiver, both components. What the coarse model gives
-# (ccx 2.20, consistent mass, recorded in bench/results/calculix/README.md):
+# (ccx 2.20, consistent mass, recorded in bench/results/epyc-2c-avx512/2026-12-14-calculix/README.md):
 #   slope-top 54 / 44 %, crest 17 / 7 %, mid-face 24 / 26 %, toe 3.6 / 2.2 %,
 #   plain 1.3 / 0.7 %  (ax / ay).
 # The slope receivers are far from converged at 16 m (4.6 elements per S
@@ -21,7 +21,7 @@
 #   no Rayleigh damping (--damping 0)        14 % /  15 %  (also fails slope-top, crest)
 #   no input (--input-scale 0: zero output) 100 % / 100 %
 # Bounds: slope-top 75 %, crest 25 %, mid-face 35 %, toe 5 %, plain 3 %.
-set(MPSQUAKE_CALCULIX_REFERENCE "${PROJECT_SOURCE_DIR}/tests/data/wave-slope-uniform5_fem-h2.csv"
+set(MPSQUAKE_CALCULIX_REFERENCE "${PROJECT_SOURCE_DIR}/tests/data/refs/wave-slope-uniform5_fem-h2.csv"
     CACHE FILEPATH "FEM reference receiver CSV the calculix_pipeline test compares against")
 
 add_test(NAME calculix_pipeline

@@ -17,7 +17,7 @@ _mpsquake_failure_test(test_centrifuge verification 1200)
 # failure_test_centrifuge: 2.5e9 particle-steps, 8 to 20 minutes on the 2-core
 # machine, too long for CI; run it by hand:
 #   build/release/tests/failure/failure_test_centrifuge "[.long]"
-# (its figures: bench/results/centrifuge/README.md).
+# (its figures: bench/results/epyc-2c-avx512/2026-12-16-centrifuge/README.md).
 _mpsquake_failure_test(test_hard_cases "verification;long" 1200)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_collapse.sh)
   add_test(NAME failure_plot_collapse

@@ -11,7 +11,7 @@ namespace mpsquake {
 /// (y < 40), ground (40 <= y < 100), soft ground (y >= 100), seed Table 1.
 /// Materials: 0 soft ground, 1 ground, 2 rock. Stored in row order
 /// (lattice_spec::order), the fastest storage measured for this scene
-/// (BM_ElasticStepLayout, bench/results/row_order_2026-12-17.txt; the tiled
+/// (BM_ElasticStepLayout, bench/results/epyc-2c-avx512/2026-12-17-row-order/row_order_2026-12-17.txt; the tiled
 /// storage that lost to it: bench/README.md, "Variants that lost").
 lattice_spec wave_slope_spec(double D = 2, double re_over_D = 2.1);
 

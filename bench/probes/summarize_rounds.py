@@ -1,4 +1,5 @@
-# usage: /usr/bin/python3 summarize_rounds.py [DIR]  (DIR: a folder of rounds_<r>.json; default this one)
+# usage: /usr/bin/python3 bench/probes/summarize_rounds.py [DIR]  (DIR: a folder of rounds_<r>.json; default
+# bench/results/epyc-2c-avx512/2026-12-17-failure-scaling/failure_scaling_2026-12-17_rounds)
 # Per variant and thread count: the best and the median over the rounds of each size, their
 # 320k/5k and max/min; and the max/min within each round (sizes run one after the other in one
 # process), as its median and range over the rounds: a control for the host's noise (the
@@ -6,7 +7,8 @@
 import json,glob,os,sys,statistics as st
 data={}
 rounds={}
-files=sorted(glob.glob(os.path.join(sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__)), 'rounds_[0-9]*.json')))
+DEFAULT=os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'results', 'epyc-2c-avx512', '2026-12-17-failure-scaling', 'failure_scaling_2026-12-17_rounds')
+files=sorted(glob.glob(os.path.join(sys.argv[1] if len(sys.argv) > 1 else DEFAULT, 'rounds_[0-9]*.json')))
 for r,f in enumerate(files):
     d=json.load(open(f))
     for b in d['benchmarks']:

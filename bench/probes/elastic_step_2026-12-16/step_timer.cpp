@@ -17,7 +17,6 @@ template <class Real> void perturb(model<Real>& m) {
   std::mt19937_64 rng(12345);
   std::uniform_real_distribution<double> u(-1, 1);
   for (std::size_t i = 0; i < m.n; ++i) {
-    if (m.is_hole(i)) continue;
     m.set_displacement(i, 1e-5 * u(rng), 1e-5 * u(rng), 1e-5 * u(rng));
     m.vx[i] = Real(1e-2 * u(rng)); m.vy[i] = Real(1e-2 * u(rng)); m.om[i] = Real(5e-3 * u(rng));
   }
