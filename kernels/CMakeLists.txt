@@ -6,6 +6,7 @@ add_library(mpsquake_kernels
   failure_scalar.cpp
   failure_state.cpp
   contacts.cpp
+  walls.cpp
   model.cpp
   diagnostics.cpp
   timestep.cpp

@@ -102,6 +102,87 @@ void virial_stress(const model<Real>& m, double* sxx, double* syy, double* sxy) 
   }
 }
 
+// A scene with failure: the intact bonds of its bond state (slips are in
+// r0) and its contacts, each with the kinematics and the law of the failure
+// and contact kernels.
+template <class Real>
+void virial_stress(const model<Real>& m, const neighbour_view<Real>& nvb,
+                   const bond_state_view<Real>& bs, const contact_view<Real>& cv,
+                   const Real* tanphi, double* sxx, double* syy, double* sxy) {
+  const auto pc = m.coeffs();
+  const auto s = m.state();
+  const std::size_t S = m.stride;
+  const double V = m.D * m.D;
+  const double kn0 = double(pc.k_normal), kpf = double(pc.k_pressure_force);
+  // the kinematics of a pair with reference separation (sx, sy) and rest
+  // vector (r0x, r0y), as the failure and contact kernels compute them
+  struct pk {
+    double rx, ry, ex, ey, rr;
+  };
+  auto kin = [&](std::size_t i, std::size_t j, double sx, double sy, double r0x, double r0y) {
+    const double dux = double(s.ux[j]) - double(s.ux[i]), duy = double(s.uy[j]) - double(s.uy[i]);
+    const double sig = double(s.qs[i]) * double(s.qc[j]) + double(s.qc[i]) * double(s.qs[j]);
+    const double gam = double(s.qc[i]) * double(s.qc[j]) - double(s.qs[i]) * double(s.qs[j]);
+    const double h = 2 * sig * sig, sn = 2 * sig * gam;
+    pk b;
+    b.rx = sx + dux;
+    b.ry = sy + duy;
+    b.ex = ((dux + (sx - r0x)) + h * r0x) + sn * r0y;
+    b.ey = ((duy + (sy - r0y)) - sn * r0x) + h * r0y;
+    b.rr = b.rx * b.rx + b.ry * b.ry;
+    return b;
+  };
+  for (std::size_t i = 0; i < m.n; ++i) {
+    double a = 0, b2 = 0, c3 = 0;
+    auto add = [&](const pk& b, double fx, double fy) {
+      a += b.rx * fx;
+      b2 += b.ry * fy;
+      c3 += 0.5 * (b.rx * fy + b.ry * fx);
+    };
+    for (int k = 0; k < m.slots; ++k) {  // intact bonds (slips are in r0)
+      const std::size_t o = nvb.at(k, i);
+      const double w = double(bs.w[o]);
+      if (!(w > 0)) continue;
+      const std::size_t j = std::size_t(nvb.j[o]);
+      const pk b = kin(i, j, double(bs.sepx[o]), double(bs.sepy[o]), double(bs.r0x[o]),
+                       double(bs.r0y[o]));
+      const double mub = 0.5 * (double(m.mu[i]) + double(m.mu[j]));
+      const double ir0 = double(bs.inv_r0[o]);
+      const double kn = kn0 * mub * w * ir0 * ir0;
+      const double kp = kpf * w * (double(m.p[i]) + double(m.p[j])) / b.rr;
+      add(b, kn * b.ex - kp * b.rx, kn * b.ey - kp * b.ry);
+    }
+    for (std::int32_t q = 0; q < cv.count[i]; ++q) {  // contacts: compression only, capped shear
+      const std::size_t o = std::size_t(q) * S + i;
+      const std::size_t j = std::size_t(cv.j[o]);
+      const pk b = kin(i, j, m.x0[j] - m.x0[i], m.y0[j] - m.y0[i], double(cv.r0x[o]),
+                       double(cv.r0y[o]));
+      const double len = std::sqrt(b.rr);
+      const double c = (b.ex * b.rx + b.ey * b.ry) / len;
+      const double cn = c < 0 ? c : 0;
+      const double mub = 0.5 * (double(m.mu[i]) + double(m.mu[j]));
+      const double nx = b.rx / len, ny = b.ry / len;
+      const double usx = b.ex - c * nx, usy = b.ey - c * ny;
+      const double ir0 = double(cv.inv_r0[o]);
+      const double sig_n = -(2 * mub * cn) * ir0;
+      const double tij = 0.5 * (double(tanphi[i]) + double(tanphi[j]));
+      const double tau = 2 * mub * std::sqrt(usx * usx + usy * usy) * ir0;
+      const double tmax = sig_n * tij;
+      double ex = c > 0 ? usx : b.ex, ey = c > 0 ? usy : b.ey;
+      if (tau > tmax) {
+        const double scale = tmax / tau;
+        ex = cn * nx + scale * usx;
+        ey = cn * ny + scale * usy;
+      }
+      const double kn = kn0 * mub * double(cv.w[o]) * ir0 * ir0;
+      add(b, kn * ex, kn * ey);
+    }
+    sxx[i] = a / (2 * V);
+    syy[i] = b2 / (2 * V);
+    sxy[i] = c3 / (2 * V);
+  }
+}
+
 template <class Real>
 std::uint64_t state_hash(const model<Real>& m) {
   std::uint64_t h = 1469598103934665603ULL;
@@ -126,6 +207,9 @@ std::uint64_t state_hash(const model<Real>& m) {
   template momentum total_momentum<R>(const model<R>&);                                \
   template energy total_energy<R>(const model<R>&, const R*, const R*, const R*);      \
   template void virial_stress<R>(const model<R>&, double*, double*, double*);          \
+  template void virial_stress<R>(const model<R>&, const neighbour_view<R>&,              \
+                                 const bond_state_view<R>&, const contact_view<R>&, const R*, \
+                                 double*, double*, double*);                             \
   template std::uint64_t state_hash<R>(const model<R>&);
 MPSQUAKE_INST(float)
 MPSQUAKE_INST(double)

@@ -5,9 +5,12 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
+
+#include "mpsquake/permutation.hpp"
 
 namespace mpsquake {
 
@@ -105,26 +108,6 @@ template <class Real>
 neighbour_view<Real> model<Real>::neighbours_general() const {
   return {stride, slots, nbr.data(), r0x.data(), r0y.data(), inv_r0.data()};
 }
-// Rows 0 .. rows-1 of the neighbour table (nbr, r0x, r0y, inv_r0): entry
-// src(k, i) moves to dst(k, i), its neighbour index through j_of.
-template <class Real>
-template <class Dst, class Src, class J>
-void model<Real>::move_slots(std::size_t rows, Dst dst, Src src, J j_of) {
-  auto nbr2 = nbr;
-  auto r0x2 = r0x, r0y2 = r0y, ir2 = inv_r0;
-  for (int k = 0; k < slots; ++k)
-    for (std::size_t i = 0; i < rows; ++i) {
-      const std::size_t d = dst(k, i), s = src(k, i);
-      nbr2[d] = j_of(nbr[s]);
-      r0x2[d] = r0x[s];
-      r0y2[d] = r0y[s];
-      ir2[d] = inv_r0[s];
-    }
-  nbr.swap(nbr2);
-  r0x.swap(r0x2);
-  r0y.swap(r0y2);
-  inv_r0.swap(ir2);
-}
 template <class Real>
 neighbour_view<Real> model<Real>::neighbours() const {
   neighbour_view<Real> v = neighbours_general();
@@ -196,14 +179,6 @@ std::size_t model<Real>::bond_count() const {
   return s / 2;
 }
 
-namespace {
-template <class V>
-void permute(V& a, std::span<const std::int32_t> perm, std::size_t n) {
-  V b = a;
-  for (std::size_t k = 0; k < n; ++k) b[k] = a[std::size_t(perm[k])];
-  a.swap(b);
-}
-}  // namespace
 
 template <class Real>
 void model<Real>::set_rayleigh(double f1_hz, double f2_hz) {
@@ -247,27 +222,23 @@ damping_view<Real> model<Real>::damping() {
 template <class Real>
 void model<Real>::reorder(std::span<const std::int32_t> perm) {
   if (perm.size() != n) throw std::invalid_argument("reorder: permutation has the wrong size");
-  std::vector<std::int32_t> inv(n, -1);
-  for (std::size_t k = 0; k < n; ++k) {
-    const auto o = std::size_t(perm[k]);
-    if (o >= n || inv[o] != -1) throw std::invalid_argument("reorder: not a permutation");
-    inv[o] = std::int32_t(k);
+  std::optional<particle_permutation> pp;
+  try {
+    pp.emplace(perm, stride);
+  } catch (const std::invalid_argument&) {
+    throw std::invalid_argument("reorder: not a permutation");
   }
-  permute(x0, perm, n);
-  permute(y0, perm, n);
-  permute(id, perm, n);
-  permute(mat, perm, n);
-  permute(nbonds, perm, n);
-  for (auto* a : {&inv_m, &inv_i, &mu, &lam, &vx, &vy, &om, &p, &fx, &fy, &tq})
-    permute(*a, perm, n);
+  const particle_permutation& P = *pp;
+  for (auto* a : {&x0, &y0}) P.rows(*a);
+  for (auto* a : {&id, &mat, &nbonds}) P.rows(*a);
+  for (auto* a : {&inv_m, &inv_i, &mu, &lam, &vx, &vy, &om, &p, &fx, &fy, &tq}) P.rows(*a);
   if (damped())
-    for (auto* a : {&damp_alpha, &damp_beta, &gx_prev, &gy_prev, &gt_prev}) permute(*a, perm, n);
+    for (auto* a : {&damp_alpha, &damp_beta, &gx_prev, &gy_prev, &gt_prev}) P.rows(*a);
   for (int b = 0; b < 2; ++b)
-    for (auto* a : {&ux[b], &uy[b], &th[b], &qs[b], &qc[b]}) permute(*a, perm, n);
-  // neighbour rows move with their particle; indices are remapped
-  move_slots(n, [&](int k, std::size_t i) { return slot(k, i); },
-             [&](int k, std::size_t i) { return slot(k, std::size_t(perm[i])); },
-             [&](index_t<Real> j) { return index_t<Real>(inv[std::size_t(j)]); });
+    for (auto* a : {&ux[b], &uy[b], &th[b], &qs[b], &qc[b]}) P.rows(*a);
+  // neighbour rows move with their particle; indices are renamed
+  P.blocked_indices(nbr, slots);
+  for (auto* a : {&r0x, &r0y, &inv_r0}) P.blocked(*a, slots);
   for (std::size_t k = 0; k < n; ++k) index_of_id[std::size_t(id[k])] = std::int32_t(k);
   compute_runs();
 }

@@ -5,7 +5,9 @@ Runs the wave slope at D = 4 m, the centrifuge collapse at D = 2 m and the
 1-D column with `mpsquake run`, and hashes, per case, the receivers'
 histories (the full doubles of result.h5's /receivers) and, where there is
 one, the collapse stage report (every field but the two wall-clock ones,
-particle_steps_per_second and contact_share).
+particle_steps_per_second and contact_share), and the snapshots (every
+field of every snapshot: state, pressure, virial stress, broken bonds; as
+stored, float32 fields in float32).
 
   bitwise_hashes.py MPSQUAKE [--record FILE | --check FILE] [--workdir DIR]
 
@@ -52,6 +54,10 @@ def hashes_of(h5path):
             parts = [(k, c[k][()]) for k in sorted(c.keys()) if k not in TIMING]
             parts.append(("collapse_stage", np.array(c.attrs["collapse_stage"])))
             out["collapse"] = digest(parts)
+        if "snapshots" in f:
+            s = f["snapshots"]
+            parts = [(f"{k}/{d}", s[k][d][()]) for k in sorted(s.keys()) for d in sorted(s[k].keys())]
+            out["snapshots"] = digest(parts)
     return out
 
 

@@ -4,6 +4,8 @@
 
 #include <tbb/flow_graph.h>
 
+#include "mpsquake/diagnostics.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -102,81 +104,7 @@ contact_view<Real> failure_solver<Real>::contacts() {
 
 template <class Real>
 void failure_solver<Real>::virial_stress(double* sxx, double* syy, double* sxy) {
-  const auto pc = m_.coeffs();
-  const bond_state_view<Real> bs = bonds();
-  const contact_view<Real> cv = contacts();
-  const neighbour_view<Real> nvb = bonds_.neighbours(m_);
-  const auto s = m_.state();
-  const std::size_t S = m_.stride;
-  const double V = m_.D * m_.D;
-  const double kn0 = double(pc.k_normal), kpf = double(pc.k_pressure_force);
-  // the kinematics of a pair with reference separation (sx, sy) and rest
-  // vector (r0x, r0y), as the failure and contact kernels compute them
-  struct pk {
-    double rx, ry, ex, ey, rr;
-  };
-  auto kin = [&](std::size_t i, std::size_t j, double sx, double sy, double r0x, double r0y) {
-    const double dux = double(s.ux[j]) - double(s.ux[i]), duy = double(s.uy[j]) - double(s.uy[i]);
-    const double sig = double(s.qs[i]) * double(s.qc[j]) + double(s.qc[i]) * double(s.qs[j]);
-    const double gam = double(s.qc[i]) * double(s.qc[j]) - double(s.qs[i]) * double(s.qs[j]);
-    const double h = 2 * sig * sig, sn = 2 * sig * gam;
-    pk b;
-    b.rx = sx + dux;
-    b.ry = sy + duy;
-    b.ex = ((dux + (sx - r0x)) + h * r0x) + sn * r0y;
-    b.ey = ((duy + (sy - r0y)) - sn * r0x) + h * r0y;
-    b.rr = b.rx * b.rx + b.ry * b.ry;
-    return b;
-  };
-  for (std::size_t i = 0; i < m_.n; ++i) {
-    double a = 0, b2 = 0, c3 = 0;
-    auto add = [&](const pk& b, double fx, double fy) {
-      a += b.rx * fx;
-      b2 += b.ry * fy;
-      c3 += 0.5 * (b.rx * fy + b.ry * fx);
-    };
-    for (int k = 0; k < m_.slots; ++k) {  // intact bonds (slips are in r0)
-      const std::size_t o = nvb.at(k, i);
-      const double w = double(bs.w[o]);
-      if (!(w > 0)) continue;
-      const std::size_t j = std::size_t(nvb.j[o]);
-      const pk b = kin(i, j, double(bs.sepx[o]), double(bs.sepy[o]), double(bs.r0x[o]),
-                       double(bs.r0y[o]));
-      const double mub = 0.5 * (double(m_.mu[i]) + double(m_.mu[j]));
-      const double ir0 = double(bs.inv_r0[o]);
-      const double kn = kn0 * mub * w * ir0 * ir0;
-      const double kp = kpf * w * (double(m_.p[i]) + double(m_.p[j])) / b.rr;
-      add(b, kn * b.ex - kp * b.rx, kn * b.ey - kp * b.ry);
-    }
-    for (std::int32_t q = 0; q < cv.count[i]; ++q) {  // contacts: compression only, capped shear
-      const std::size_t o = std::size_t(q) * S + i;
-      const std::size_t j = std::size_t(cv.j[o]);
-      const pk b = kin(i, j, m_.x0[j] - m_.x0[i], m_.y0[j] - m_.y0[i], double(cv.r0x[o]),
-                       double(cv.r0y[o]));
-      const double len = std::sqrt(b.rr);
-      const double c = (b.ex * b.rx + b.ey * b.ry) / len;
-      const double cn = c < 0 ? c : 0;
-      const double mub = 0.5 * (double(m_.mu[i]) + double(m_.mu[j]));
-      const double nx = b.rx / len, ny = b.ry / len;
-      const double usx = b.ex - c * nx, usy = b.ey - c * ny;
-      const double ir0 = double(cv.inv_r0[o]);
-      const double sig_n = -(2 * mub * cn) * ir0;
-      const double tij = 0.5 * (double(tanphi_[i]) + double(tanphi_[j]));
-      const double tau = 2 * mub * std::sqrt(usx * usx + usy * usy) * ir0;
-      const double tmax = sig_n * tij;
-      double ex = c > 0 ? usx : b.ex, ey = c > 0 ? usy : b.ey;
-      if (tau > tmax) {
-        const double scale = tmax / tau;
-        ex = cn * nx + scale * usx;
-        ey = cn * ny + scale * usy;
-      }
-      const double kn = kn0 * mub * double(cv.w[o]) * ir0 * ir0;
-      add(b, kn * ex, kn * ey);
-    }
-    sxx[i] = a / (2 * V);
-    syy[i] = b2 / (2 * V);
-    sxy[i] = c3 / (2 * V);
-  }
+  mpsquake::virial_stress(m_, bonds_.neighbours(m_), bonds(), contacts(), tanphi_.data(), sxx, syy, sxy);
 }
 
 template <class Real>
@@ -227,54 +155,14 @@ void failure_solver<Real>::add_wall(double px, double py, double nx, double ny,
     throw std::invalid_argument("failure_solver::add_wall: expected a finite point and a non-zero normal");
   if (!(friction_deg >= 0 && friction_deg < 90))
     throw std::invalid_argument("failure_solver::add_wall: expected 0 <= friction angle < 90 degrees");
-  walls_.push_back({px, py, nx / len, ny / len, std::tan(friction_deg * std::numbers::pi / 180.0),
-                    {}, {}, {}, 0});
+  plane_wall wl;
+  wl.px = px;
+  wl.py = py;
+  wl.nx = nx / len;
+  wl.ny = ny / len;
+  wl.tanphi = std::tan(friction_deg * std::numbers::pi / 180.0);
+  walls_.push_back(std::move(wl));
   have_build_ = false;  // the wall's candidates come with the next build
-}
-
-// Plane-wall contacts (serial, in particle order: the result does not depend
-// on the thread count).
-template <class Real>
-void failure_solver<Real>::wall_forces(const force_view<Real>& f) {
-  const auto sv = m_.state();
-  const double r = 0.5 * m_.D;
-  const double re = m_.re, D = m_.D;
-  const double w = std::max(re / D - 1.0, 0.0);
-  const double kcoef = double(m_.coeffs().k_normal) * w / (D * D);
-  stats_.wall_contacts = 0;
-  stats_.wall_slipping = 0;
-  for (wall& wl : walls_) {
-    std::vector<std::int32_t> active;
-    std::vector<double> anchor;
-    std::size_t q = 0;  // walks wl.active (sorted) alongside wl.near (sorted)
-    for (std::int32_t ii : wl.near) {
-      const std::size_t i = std::size_t(ii);
-      while (q < wl.active.size() && wl.active[q] < ii) ++q;
-      const bool was = q < wl.active.size() && wl.active[q] == ii;
-      const double x = m_.x0[i] + double(sv.ux[i]) - wl.px, y = m_.y0[i] + double(sv.uy[i]) - wl.py;
-      const double d = x * wl.nx + y * wl.ny;  // centre's distance from the wall
-      const double delta = r - d;
-      if (!(delta > 0)) continue;  // not touching (or released)
-      const double t = -x * wl.ny + y * wl.nx;  // tangential coordinate
-      double a = was ? wl.anchor[q] : t;
-      const double k = kcoef * double(m_.mu[i]);
-      const double fn = k * delta;
-      double ft = -k * (t - a);
-      const double cap = wl.tanphi * fn;
-      if (std::abs(ft) > cap) {
-        ft = ft > 0 ? cap : -cap;
-        a = t + ft / k;  // the anchor slides: -k (t - a) = ft
-        ++stats_.wall_slipping;
-      }
-      f.fx[i] = f.fx[i] + Real(fn * wl.nx - ft * wl.ny);
-      f.fy[i] = f.fy[i] + Real(fn * wl.ny + ft * wl.nx);
-      active.push_back(ii);
-      anchor.push_back(a);
-    }
-    wl.active = std::move(active);
-    wl.anchor = std::move(anchor);
-    stats_.wall_contacts += std::int64_t(wl.active.size());
-  }
 }
 
 template <class Real>
@@ -321,47 +209,13 @@ void failure_solver<Real>::rebuild_candidates_if_needed() {
                                          opt_.contact_distance_over_D * m_.D + skin);
   cand_.start.resize(m_.stride + 1, cand_.start.back());
   // wall candidates: movable particles within D/2 + skin of a wall
-  for (wall& wl : walls_) {
-    wl.near.clear();
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!real_[i] || fixed_[i]) continue;
-      const double x = m_.x0[i] + double(sv.ux[i]) - wl.px, y = m_.y0[i] + double(sv.uy[i]) - wl.py;
-      if (x * wl.nx + y * wl.ny < 0.5 * m_.D + skin) wl.near.push_back(std::int32_t(i));
-    }
-  }
+  for (plane_wall& wl : walls_) wall_candidates(wl, g, sv, n, m_.D, skin);
   ux_build_.assign(sv.ux, sv.ux + m_.stride);
   uy_build_.assign(sv.uy, sv.uy + m_.stride);
   have_build_ = true;
   ++stats_.candidate_builds;
   stats_.candidate_pairs = std::int64_t(cand_.pairs());
 }
-
-namespace {
-template <class V>
-void permute_rows(V& a, std::span<const std::int32_t> perm, std::size_t n) {
-  V b = a;
-  for (std::size_t k = 0; k < n; ++k) b[k] = a[std::size_t(perm[k])];
-  a.swap(b);
-}
-// slot-major tables: row i of every slot moves with its particle
-template <class V>
-void permute_slots(V& a, std::span<const std::int32_t> perm, std::size_t n, std::size_t stride,
-                   std::size_t slots) {
-  V b = a;
-  for (std::size_t k = 0; k < slots; ++k)
-    for (std::size_t i = 0; i < n; ++i) b[k * stride + i] = a[k * stride + std::size_t(perm[i])];
-  a.swap(b);
-}
-// the bond tables, in the layout of nv (slot k of particle i at nv.at(k, i))
-template <class V, class Real>
-void permute_bond_slots(V& a, std::span<const std::int32_t> perm, std::size_t n,
-                        const neighbour_view<Real>& nv) {
-  V b = a;
-  for (int k = 0; k < nv.slots; ++k)
-    for (std::size_t i = 0; i < n; ++i) b[nv.at(k, i)] = a[nv.at(k, std::size_t(perm[i]))];
-  a.swap(b);
-}
-}  // namespace
 
 // The model's order (model::order) of the current positions, ties by the old
 // index, so the order is a function of the state alone:
@@ -384,45 +238,28 @@ void failure_solver<Real>::resort() {
       m_.order == particle_order::rows
           ? row_permutation(x, y, m_.D, *std::min_element(m_.y0.begin(), m_.y0.begin() + long(n)))
           : morton_permutation(x, y, m_.D);
-  std::vector<std::int32_t> inv(S);
-  for (std::size_t i = 0; i < S; ++i) inv[i] = std::int32_t(i);  // padding stays
-  for (std::size_t k = 0; k < n; ++k) inv[std::size_t(perm[k])] = std::int32_t(k);
+  const particle_permutation P(perm, S);
   m_.reorder(perm);
   // the solver's per-slot and per-particle arrays
-  const neighbour_view<Real> nvb = bonds_.neighbours(m_);
   for (auto* a : {&bonds_.r0x, &bonds_.r0y, &bonds_.sepx, &bonds_.sepy, &bonds_.w, &bonds_.inv_r0,
                   &bonds_.w_initial})
-    permute_bond_slots(*a, perm, n, nvb);
-  permute_bond_slots(bonds_.j, perm, n, nvb);
-  for (auto& j : bonds_.j) j = index_t<Real>(inv[std::size_t(j)]);
+    P.blocked(*a, m_.slots);
+  P.blocked_indices(bonds_.j, m_.slots);
   bonds_.compute_runs();
   bonds_.compute_changed(m_);
-  for (auto* a : {&coh_, &tanphi_, &mass_, &slipped_, &broken_}) permute_rows(*a, perm, n);
-  for (auto* a : {&real_, &fixed_, &ccount_}) permute_rows(*a, perm, n);
+  for (auto* a : {&coh_, &tanphi_, &mass_, &slipped_, &broken_}) P.rows(*a);
+  for (auto* a : {&real_, &fixed_, &ccount_}) P.rows(*a);
   compute_open_bits();
   for (std::size_t q = 0; q < 4; ++q) {
     avector<std::int32_t> blk(ccounts_.begin() + long(q * S), ccounts_.begin() + long((q + 1) * S));
-    permute_rows(blk, perm, n);
+    P.rows(blk);
     std::copy(blk.begin(), blk.end(), ccounts_.begin() + long(q * S));
   }
-  const std::size_t C = std::size_t(opt_.contact_capacity);
-  for (auto* a : {&cr0x_, &cr0y_, &cinv_r0_, &cw_}) permute_slots(*a, perm, n, S, C);
-  permute_slots(cj_, perm, n, S, C);
-  for (auto& j : cj_)
-    if (j >= 0) j = inv[std::size_t(j)];
+  const int C = opt_.contact_capacity;
+  for (auto* a : {&cr0x_, &cr0y_, &cinv_r0_, &cw_}) P.slot_major(*a, C);
+  P.slot_major_indices(cj_, C);
   // wall contacts keep their anchors, under the new indices (sorted)
-  for (wall& wl : walls_) {
-    std::vector<std::pair<std::int32_t, double>> act;
-    for (std::size_t q = 0; q < wl.active.size(); ++q)
-      act.push_back({inv[std::size_t(wl.active[q])], wl.anchor[q]});
-    std::sort(act.begin(), act.end());
-    wl.active.clear();
-    wl.anchor.clear();
-    for (auto& [i, a] : act) {
-      wl.active.push_back(i);
-      wl.anchor.push_back(a);
-    }
-  }
+  for (plane_wall& wl : walls_) wall_rename(wl, P);
   // the Verlet list is rebuilt (by the caller, or at the next step)
   have_build_ = false;
   const auto s2 = m_.state();
@@ -677,7 +514,11 @@ void failure_solver<Real>::node_contacts() {
 template <class Real>
 void failure_solver<Real>::node_walls() {
   lap_timer t(timings_.walls);
-  if (!walls_.empty()) wall_forces(m_.forces());
+  if (walls_.empty()) return;
+  const wall_counts c = wall_pass<Real>(walls_, m_.x0.data(), m_.y0.data(), m_.state(), m_.mu.data(),
+                                        double(m_.coeffs().k_normal), m_.D, m_.re, m_.forces());
+  stats_.wall_contacts = c.contacts;
+  stats_.wall_slipping = c.slipping;
 }
 
 template <class Real>

@@ -135,7 +135,7 @@ struct failure_stepper {
   }
   void stress(isa k, std::span<double> sx, std::span<double> sy, std::span<double> sxy_) {
     model<Real>& m = body.m;
-    failure_pressure_pass<Real>(k, m.neighbours(), sol->bonds(), m.material_data(), m.state(),
+    failure_pressure_pass<Real>(k, sol->bond_neighbours(), sol->bonds(), m.material_data(), m.state(),
                                 m.coeffs(), m.p.data(), 0, m.stride);
     sol->virial_stress(sx.data(), sy.data(), sxy_.data());
   }

@@ -30,10 +30,12 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "mpsquake/aligned_vector.hpp"
 #include "mpsquake/failure.hpp"
+#include "mpsquake/permutation.hpp"
 #include "mpsquake/views.hpp"
 
 namespace mpsquake {
@@ -115,5 +117,47 @@ void contact_pass(const contact_view<Real>& cv, const contact_candidates& cand,
                   const state_view<Real>& s, const pair_coeffs<Real>& pc,
                   const force_view<Real>& f, std::int32_t* counts, std::size_t begin,
                   std::size_t end);
+
+// --- Plane walls (a container's sides and floor; kernels/walls.cpp) ---------
+//
+// A rigid frictional plane wall, fixed in the model's frame: the line
+// through (px, py) with unit normal (nx, ny) into the body. A movable
+// particle whose disc (diameter D) overlaps it by delta = D/2 - d (d the
+// centre's distance from the line) gets the normal force k delta and a
+// tangential spring k (a - t) to the anchor a where the contact began,
+// capped at tan(phi) times the normal force (the anchor slides along with
+// the particle when the cap is reached, as a bond's r0 in a slip). k is the
+// stiffness of a bond of length D to a fixed particle, k_normal mu_i w(D) /
+// D^2, so a wall is as stiff as the body.
+struct plane_wall {
+  double px = 0, py = 0, nx = 0, ny = 1, tanphi = 0;
+  std::vector<std::int32_t> near;    ///< candidates (index), from the last wall_candidates
+  std::vector<std::int32_t> active;  ///< in contact now, sorted
+  std::vector<double> anchor;        ///< tangential anchor of each active contact
+  std::int64_t slipping = 0;
+};
+
+struct wall_counts {
+  std::int64_t contacts = 0;  ///< particles touching a wall now
+  std::int64_t slipping = 0;  ///< of which sliding along it in this step
+};
+
+/// The wall's candidates: the movable real particles (real[i] && !fixed[i])
+/// among the first n whose centre is within D/2 + skin of the line.
+template <class Real>
+void wall_candidates(plane_wall& wl, const contact_geometry<Real>& g, const state_view<Real>& s,
+                     std::size_t n, double D, double skin);
+
+/// Adds the wall contact forces of every wall to f and updates each wall's
+/// contacts and anchors. Serial, walls in order and particles in candidate
+/// order: the result does not depend on the thread count.
+template <class Real>
+wall_counts wall_pass(std::span<plane_wall> walls, const double* x0, const double* y0,
+                      const state_view<Real>& s, const Real* mu, double k_normal, double D,
+                      double re, const force_view<Real>& f);
+
+/// The wall's contacts (and their anchors) under the indices of a re-sort,
+/// kept sorted.
+void wall_rename(plane_wall& wl, const particle_permutation& p);
 
 }  // namespace mpsquake

@@ -2,6 +2,8 @@
 #pragma once
 #include <cstdint>
 
+#include "mpsquake/contacts.hpp"
+#include "mpsquake/failure.hpp"
 #include "mpsquake/model.hpp"
 
 namespace mpsquake {
@@ -32,6 +34,17 @@ energy total_energy(const model<Real>& m, const Real* vx, const Real* vy, const 
 /// pressure of the current state in m.p (run a pressure pass first).
 template <class Real>
 void virial_stress(const model<Real>& m, double* sxx, double* syy, double* sxy);
+
+/// The same for a scene with failure: the intact bonds of the bond state
+/// `bs` (slot k of particle i at nv.at(k, i); slips are in its r0) and the
+/// contacts `cv` (compression only, the shear capped at sigma_n tan(phi_ij)
+/// with tanphi per particle), each as the failure and contact kernels
+/// compute them. Walls are external and not included. Needs m.p of the
+/// current state (failure_pressure_pass).
+template <class Real>
+void virial_stress(const model<Real>& m, const neighbour_view<Real>& nv,
+                   const bond_state_view<Real>& bs, const contact_view<Real>& cv,
+                   const Real* tanphi, double* sxx, double* syy, double* sxy);
 
 /// 64-bit FNV-1a hash of the state (u, theta, v, omega), in identity order.
 template <class Real>

@@ -184,11 +184,6 @@ class model {
   /// Where entry (k, i) of nbr, r0x, r0y, inv_r0 lives.
   std::size_t slot(int k, std::size_t i) const noexcept { return slot_index(slots, k, i); }
 
- private:
-  template <class Dst, class Src, class J>
-  void move_slots(std::size_t rows, Dst dst, Src src, J j_of);
-
- public:
   bool lattice_layout = false;
   avector<Real> lat_r0x, lat_r0y, lat_inv_r0;
 

@@ -4,3 +4,15 @@ if(TARGET mpsquake)
                                 ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli_run PROPERTIES LABELS unit TIMEOUT 300)
 endif()
+
+# The shipped cases (wave slope D = 4 m, centrifuge D = 2 m, 1-D column)
+# against tests/data/bitwise_baseline.txt: receivers, stage report and
+# snapshots bit for bit (scripts/bitwise_hashes.py, about 40 s on 2 cores).
+# A change that moves a bit on purpose re-records the baseline and says why
+# in its header.
+if(TARGET mpsquake)
+  add_test(NAME cli_bitwise_baseline
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/bitwise_hashes.py $<TARGET_FILE:mpsquake>
+                   --check ${PROJECT_SOURCE_DIR}/tests/data/bitwise_baseline.txt)
+  set_tests_properties(cli_bitwise_baseline PROPERTIES LABELS "verification;long" TIMEOUT 900)
+endif()

@@ -207,15 +207,7 @@ class failure_solver {
   void rebuild_candidates_if_needed();
   void resort();
   avector<Real> ux_sort_, uy_sort_;  ///< displacements at the last sort
-  void wall_forces(const force_view<Real>& f);
-  struct wall {
-    double px, py, nx, ny, tanphi;
-    std::vector<std::int32_t> near;   ///< candidates (index), from the last build
-    std::vector<std::int32_t> active; ///< in contact now, sorted
-    std::vector<double> anchor;       ///< tangential anchor of each active contact
-    std::int64_t slipping = 0;
-  };
-  std::vector<wall> walls_;
+  std::vector<plane_wall> walls_;  ///< wall contacts (contacts.hpp, wall_pass)
   model<Real>& m_;
   executor& ex_;
   failure_solver_options opt_;
