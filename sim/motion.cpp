@@ -109,6 +109,7 @@ class ricker_motion final : public motion {
     return "ricker A=" + format_number(a_) + " m/s2 fc=" + format_number(fc_) +
            " Hz t0=" + format_number(t0_) + " s";
   }
+  motion_record record() const override { return {"ricker", {a_, fc_, t0_}, {}}; }
 
  private:
   double a_, fc_, t0_;
@@ -182,6 +183,14 @@ class stepped_sine_motion final : public motion {
     return -s->amplitude / (omega_ * omega_) * w.w * std::sin(omega_ * tau);
   }
   double duration() const override { return end_; }
+  motion_record record() const override {
+    motion_record r{"stepped-sine", {f_, taper_cycles_, t_start_}, {}};
+    for (const sine_stage& s : stages_) {
+      r.values.push_back(s.amplitude);
+      r.values.push_back(s.cycles);
+    }
+    return r;
+  }
   std::string describe() const override {
     std::string out = "stepped sine f=" + format_number(f_) + " Hz taper=" +
                       format_number(taper_cycles_) + " cycles t_start=" + format_number(t_start_) +
@@ -491,6 +500,11 @@ class accelerogram_motion final : public motion {
   }
   double duration() const override { return t_.back(); }
   std::string describe() const override { return summary_; }
+  motion_record record() const override {
+    motion_record r{"accelerogram", {double(t_.size())}, summary_};
+    for (const auto* x : {&t_, &a_, &v_, &d_}) r.values.insert(r.values.end(), x->begin(), x->end());
+    return r;
+  }
 
  private:
   // i with t_i <= t < t_{i+1} (the last interval for t = t_last).
@@ -534,6 +548,25 @@ std::unique_ptr<motion> make_stepped_sine(double frequency_hz, std::vector<sine_
   }
   return std::make_unique<stepped_sine_motion>(frequency_hz, std::move(stages), taper_cycles,
                                                t_start);
+}
+
+std::unique_ptr<motion> motion_from_record(const motion_record& r) {
+  const std::vector<double>& v = r.values;
+  if (r.kind == "ricker" && v.size() == 3) return make_ricker(v[0], v[1], v[2]);
+  if (r.kind == "stepped-sine" && v.size() >= 5 && v.size() % 2 == 1) {
+    std::vector<sine_stage> stages;
+    for (std::size_t k = 3; k < v.size(); k += 2) stages.push_back({v[k], v[k + 1]});
+    return make_stepped_sine(v[0], std::move(stages), v[1], v[2]);
+  }
+  if (r.kind == "accelerogram" && !v.empty() && v[0] >= 2 && v.size() == 1 + 4 * std::size_t(v[0])) {
+    const std::size_t n = std::size_t(v[0]);
+    auto part = [&](std::size_t q) {
+      return std::vector<double>(v.begin() + long(1 + q * n), v.begin() + long(1 + (q + 1) * n));
+    };
+    return std::make_unique<accelerogram_motion>(part(0), part(1), part(2), part(3), r.text);
+  }
+  throw std::invalid_argument("motion_from_record: malformed record of kind \"" + r.kind + "\" (" +
+                              std::to_string(v.size()) + " values)");
 }
 
 std::unique_ptr<motion> read_accelerogram(const std::string& path,

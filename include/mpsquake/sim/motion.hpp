@@ -13,6 +13,15 @@
 
 namespace mpsquake {
 
+/// The defining data of a motion, from which motion_from_record rebuilds it
+/// bitwise (saved states: simulation::save): a kind ("ricker",
+/// "stepped-sine", "accelerogram"), its numbers and a text.
+struct motion_record {
+  std::string kind;  ///< "": a motion that cannot be recorded (a caller's own class)
+  std::vector<double> values;
+  std::string text;
+};
+
 class motion {
  public:
   virtual ~motion() = default;
@@ -28,7 +37,14 @@ class motion {
   virtual double duration() const = 0;
   /// One line for logs and result files, e.g. "ricker A=1 m/s2 fc=4 Hz t0=0.5 s".
   virtual std::string describe() const = 0;
+  /// Its defining data (see motion_record); a caller's own motion class
+  /// need not give one (then a simulation using it cannot be saved).
+  virtual motion_record record() const { return {}; }
 };
+
+/// The motion of a record (motion::record), bitwise the same. Throws
+/// std::invalid_argument on an unknown kind or malformed values.
+std::unique_ptr<motion> motion_from_record(const motion_record& r);
 
 /// Ricker wavelet in acceleration: a = A (1 - 2 s^2) exp(-s^2), s = pi fc (t - t0);
 /// velocity e' = A (t - t0) exp(-s^2) exactly (not integrated numerically);
