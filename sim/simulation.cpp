@@ -18,6 +18,7 @@
 #include "mpsquake/sim/failure_solver.hpp"
 #include "mpsquake/sim/solver.hpp"
 #include "run_internal.hpp"
+#include "simulation_impl.hpp"
 
 namespace mpsquake {
 
@@ -146,68 +147,6 @@ struct failure_stepper {
 
 }  // namespace
 
-// --- the part of the run that does not depend on the precision ------------
-struct simulation::impl {
-  scene sc;
-  simulation_options opt;
-  std::unique_ptr<tbb_executor> own_ex;
-  executor* ex = nullptr;
-  std::atomic<bool> stop{false};
-  run_result res;
-  std::unique_ptr<result_writer> out;
-  std::size_t n = 0;            ///< the loop's next step index
-  std::size_t total = 0;        ///< steps of the run
-  std::size_t per_sample = 1;
-  std::size_t snap_every = 0;
-  bool started = false;         ///< the static stage has run
-  bool over = false;
-  bool interrupted = false;
-  bool finished = false;
-  clock_type::time_point t0, last;
-  double stepping_wall = 0;     ///< wall seconds inside step(), the static stage's not counted
-  bool tty = false;
-
-  impl(const scene& s, const simulation_options& o) : sc(s), opt(o), tty(isatty(2) != 0) {}
-  virtual ~impl() = default;
-  virtual bool step(std::size_t count) = 0;
-  virtual void attach_output(const std::filesystem::path& dir) = 0;
-  virtual particle_state_view particles() const = 0;
-  virtual double solver_time() const = 0;
-  virtual std::size_t solver_steps() const = 0;
-
-  bool stop_requested() const {
-    return stop.load(std::memory_order_relaxed) ||
-           (opt.stop && opt.stop->load(std::memory_order_relaxed));
-  }
-  void finish() {
-    if (finished) return;
-    finished = true;
-    res.stats.steps = solver_steps();
-    res.stats.simulated_time = solver_time();
-    res.stats.wall_seconds = stepping_wall;
-    res.stats.particle_steps_per_second =
-        stepping_wall > 0 ? double(solver_steps()) * double(res.particles) / stepping_wall : 0;
-    res.stats.completed = !interrupted && over;
-    if (opt.progress) {
-      if (res.failure)
-        std::fprintf(stderr,
-                     "%s  %s after %zu steps (t = %.4g s) in %.2f s: %.3g particle-steps/s; %lld "
-                     "bonds broken, %lld contacts formed%s\n",
-                     tty ? "\n" : "", res.stats.completed ? "done" : "stopped", solver_steps(),
-                     solver_time(), stepping_wall, res.stats.particle_steps_per_second,
-                     (long long)res.broken, (long long)res.contacts_formed,
-                     res.collapse.collapse_stage
-                         ? (", collapse in stage " + std::to_string(res.collapse.collapse_stage)).c_str()
-                         : (res.collapse.stage.empty() ? "" : ", no collapse"));
-      else
-        std::fprintf(stderr, "%s  %s after %zu steps (t = %.4g s) in %.2f s: %.3g particle-steps/s\n",
-                     tty ? "\n" : "", res.stats.completed ? "done" : "interrupted", solver_steps(),
-                     solver_time(), stepping_wall, res.stats.particle_steps_per_second);
-    }
-    if (out) out->finish(res.stats);
-  }
-};
-
 namespace {
 
 template <class Real, class Stepper>
@@ -316,7 +255,8 @@ struct typed_impl final : simulation::impl {
   }
 
   void attach_output(const std::filesystem::path& dir) override {
-    if (started) throw std::logic_error("simulation::attach_output after the first step");
+    if (!attachable)
+      throw std::logic_error("simulation::attach_output after the first step (of the run or since restore)");
     std::vector<receiver_point> rpts;
     for (std::size_t r = 0; r < rid.size(); ++r)
       rpts.push_back({res.receivers.names[r], res.receivers.at[r].x, res.receivers.at[r].y});
@@ -577,9 +517,43 @@ struct typed_impl final : simulation::impl {
     return true;
   }
 
+  // Saved states (sim/simulation_state.cpp): the model, the solver, the
+  // loop's per-receiver and per-stage state.
+  void io_typed(detail::state_archive& a) override {
+    a.section("model");
+    detail::io_model(a, m);
+    a.section("solver");
+    st.sol->io_state(a);
+    a.section("receivers");
+    std::vector<std::int32_t> ids = rid;
+    a.vec(ids);
+    if (ids != rid) a.fail("the receivers' particles differ from those of the scene rebuilt here");
+    a.vec(u_static);
+    a.vec(vb);
+    a.size(next_stage);
+    a.size(stage_first);
+    if (a.reading()) {
+      if (u_static.size() != 2 * rid.size() || vb.size() != 2 * rid.size() ||
+          next_stage > stage_step.size())
+        a.fail("the receivers' or stages' state does not fit the scene");
+      index_real();  // the particles may have been re-sorted
+      t0 = last = stage_wall = clock_type::now();
+    }
+  }
+
+  void io_wall(detail::state_archive& a) override {
+    a.pod(stage_t0);
+    if constexpr (failure) {
+      failure_timings t = st.sol->timings();
+      a.pod(t);
+      if (a.reading()) st.sol->set_timings(t);
+    }
+  }
+
   bool step(std::size_t count) override {
     if (over) return false;
     auto w0 = clock_type::now();
+    attachable = false;
     try {
       if (!started) {
         started = true;
@@ -587,6 +561,7 @@ struct typed_impl final : simulation::impl {
           end_run(true);
           return false;
         }
+        static_done = true;
         t0 = last = stage_wall = w0 = clock_type::now();
         stage_t0 = timings();
       }

@@ -47,6 +47,10 @@
 
 namespace mpsquake {
 
+namespace detail {
+class state_archive;
+}
+
 /// Thrown when the state stops being finite or bounded: names the step and
 /// the particles.
 class instability_error : public std::runtime_error {
@@ -162,6 +166,12 @@ class failure_solver {
   model<Real>& body() noexcept { return m_; }
   const failure_stats& stats() const noexcept { return stats_; }
   const failure_timings& timings() const noexcept { return timings_; }
+  /// Restores the timings (saved states).
+  void set_timings(const failure_timings& t) noexcept { timings_ = t; }
+  /// Saved states (simulation::save, restore): writes or reads every array
+  /// and counter a step reads or changes, into or from a solver built for
+  /// the same scene (sim/simulation_state.cpp).
+  void io_state(detail::state_archive& a);
 
   /// Re-sorts the particles now (see failure_solver_options::resort_over_D).
   void resort_now() { resort(); }

@@ -87,7 +87,31 @@ class simulation {
   simulation& operator=(const simulation&) = delete;
 
   /// Writes the result files into `dir` from now on (docs/result-files.md).
+  /// Allowed before the first step, and on a restored simulation before its
+  /// first step (the files then hold what comes after the restore).
   void attach_output(const std::filesystem::path& dir);
+
+  /// Saves the whole state between steps (before the first step, after the
+  /// static stage: any time step() is not running) into `file`: the scene
+  /// and every array, counter and report the run goes on from
+  /// (docs/result-files.md, "Saved states"). Written to a temporary file
+  /// beside `file` and renamed over it, so `file` is never left half
+  /// written. Throws std::runtime_error naming the file on an I/O error,
+  /// std::logic_error when the static stage was stopped part way, and
+  /// std::invalid_argument when a scene's motion is of a class without a
+  /// motion_record (one built in code from the caller's own class).
+  void save(const std::filesystem::path& file) const;
+  /// A simulation from a saved state: stepped on, it gives bitwise what the
+  /// saved one would have given had it never stopped. Needs nothing but the
+  /// file: the scene is in it. From `opt`, the threads, host executor, stop
+  /// flag and progress are used; the kernels and unchecked_dt_scale are
+  /// those of the saved run (the bits depend on them; std::runtime_error if
+  /// this CPU lacks the kernels). A run saved after it was stopped (stop
+  /// flag, request_stop) goes on; one saved finished or unstable stays over.
+  /// Output is not reopened: call attach_output for a new directory. Throws
+  /// std::runtime_error naming the file and what is wrong for a file that
+  /// is not a saved state, truncated or corrupt, or from another version.
+  static simulation restore(const std::filesystem::path& file, const simulation_options& opt = {});
 
   /// Advances up to `count` steps of the run (the static stage first, at
   /// the first call). Returns false once the run is over: finished, stopped

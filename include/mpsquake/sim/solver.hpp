@@ -30,6 +30,10 @@
 
 namespace mpsquake {
 
+namespace detail {
+class state_archive;
+}
+
 struct solver_options {
   isa kernels = best_isa();
   std::size_t grain = 1024;  ///< particles per task (a multiple of max_lanes)
@@ -67,6 +71,10 @@ class elastic_solver {
   std::size_t steps() const noexcept { return steps_; }
   double dt() const noexcept { return dt_; }
   model<Real>& body() noexcept { return m_; }
+  /// Saved states (simulation::save, restore): writes or reads every array
+  /// and counter a step reads or changes, into or from a solver built for
+  /// the same scene (sim/simulation_state.cpp).
+  void io_state(detail::state_archive& a);
 
  private:
   void run_pressure();
