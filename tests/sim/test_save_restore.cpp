@@ -5,7 +5,8 @@
 // "Saved states"), the particle views, the receivers and the stage report.
 // Also: saves before the first step and after the static stage, a run
 // saved after a stop goes on, and a file that is not a saved state, or is
-// truncated or corrupt, is refused with a message naming it.
+// truncated or corrupt, is refused with a message naming it; a scene built
+// in code round-trips (its motions by their motion_record).
 #include <catch2/catch.hpp>
 
 #include <unistd.h>
@@ -296,5 +297,47 @@ TEST_CASE("save/restore: bad files are refused with their name", "[save]") {
   refused(dir / "v2.state", "format version 2");
   // the good one still restores
   CHECK(simulation::restore(good).steps() == 5);
+  fs::remove_all(dir);
+}
+
+namespace {
+struct own_motion final : motion {
+  double acceleration(double) const override { return 0; }
+  double velocity(double) const override { return 0; }
+  double displacement(double) const override { return 0; }
+  double duration() const override { return 0; }
+  std::string describe() const override { return "own"; }
+};
+}  // namespace
+
+TEST_CASE("save/restore: a scene built in code round-trips", "[save]") {
+  const fs::path dir = temp_dir("code");
+  scene sc = wave_slope_small();
+  sc.path.clear();
+  sc.text.clear();
+  sc.overrides.clear();
+  sc.name = "built in code";
+  sc.input_x = make_ricker(0.5, 3.0, 0.4);
+  sc.input_y = make_stepped_sine(2.0, {{1.0, 4}, {0.0, 1}, {2.0, 4}}, 1.0, 0.1);
+  sc.receivers.push_back({"extra", 300, 261});
+  check_continues(sc, {false, 33}, 200, dir, false);
+  simulation r = simulation::restore(dir / "mid.state");
+  const scene& back = r.scene_spec();
+  CHECK(back.name == sc.name);
+  CHECK(back.text.empty());
+  CHECK(back.receivers.size() == sc.receivers.size());
+  CHECK(back.lattice.materials.size() == sc.lattice.materials.size());
+  CHECK(back.lattice.regions.size() == sc.lattice.regions.size());
+  CHECK(back.input_x->describe() == sc.input_x->describe());
+  CHECK(back.input_y->describe() == sc.input_y->describe());
+  for (double t : {0.0, 0.37, 1.234, 5.0}) {
+    CHECK(back.input_x->velocity(t) == sc.input_x->velocity(t));
+    CHECK(back.input_y->acceleration(t) == sc.input_y->acceleration(t));
+  }
+  // a motion of the caller's own class has no record: not savable
+  sc.input_y = std::make_shared<own_motion>();
+  simulation own(sc);
+  CHECK_THROWS_AS(own.save(dir / "own.state"), std::invalid_argument);
+  CHECK_FALSE(fs::exists(dir / "own.state"));
   fs::remove_all(dir);
 }
