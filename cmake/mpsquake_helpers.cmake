@@ -3,7 +3,7 @@
 # -ffp-contract=off: no silent a*b+c -> fma contraction. The SIMD kernels and
 # their scalar twins then perform the same IEEE operations in the same order,
 # and the bond force computed from either end is bitwise the negation of the
-# other (see kernels/elastic_kernels.hpp).
+# other (see kernels/elastic_body.hpp and kernels/pair_terms.hpp).
 add_library(mpsquake_warnings INTERFACE)
 target_compile_options(mpsquake_warnings INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>)

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "mpsquake/model.hpp"
+#include "pair_terms.hpp"
 
 namespace mpsquake {
 
@@ -143,13 +144,18 @@ void mark_open_slots(const neighbour_view<Real>& nv, const Real* w, std::size_t 
 }
 
 namespace {
+using detail::bond_rotation;
+using detail::rotation_of;
+using detail::strain_of;
+using detail::unrotate;
 
-// The contact's kinematics, as a bond's (failure_body.hpp) with the
+// The contact's kinematics, a slipped bond's (pair_terms.hpp) with the
 // separation of the reference positions taken in double and rounded once:
 // Real(x0_j - x0_i) = -Real(x0_i - x0_j), so both ends see opposite vectors.
 template <class Real>
 struct ckin {
-  Real rx, ry, ex, ey, rr, h, sn;
+  Real rx, ry, ex, ey, rr;
+  bond_rotation<Real> q;
 };
 
 template <class Real>
@@ -158,14 +164,10 @@ inline ckin<Real> contact_kinematics(const contact_geometry<Real>& g, const stat
   ckin<Real> b;
   const Real sx = Real(g.x0[j] - g.x0[i]), sy = Real(g.y0[j] - g.y0[i]);
   const Real dux = s.ux[j] - s.ux[i], duy = s.uy[j] - s.uy[i];
-  const Real sig = s.qs[i] * s.qc[j] + s.qc[i] * s.qs[j];
-  const Real gam = s.qc[i] * s.qc[j] - s.qs[i] * s.qs[j];
-  b.h = Real(2) * (sig * sig);
-  b.sn = Real(2) * (sig * gam);
+  b.q = rotation_of(s.qs[i], s.qc[i], s.qs[j], s.qc[j]);
   b.rx = sx + dux;
   b.ry = sy + duy;
-  b.ex = ((dux + (sx - r0x)) + b.h * r0x) + b.sn * r0y;
-  b.ey = ((duy + (sy - r0y)) - b.sn * r0x) + b.h * r0y;
+  strain_of(dux, duy, sx, sy, r0x, r0y, b.q, b.ex, b.ey);
   b.rr = b.rx * b.rx + b.ry * b.ry;
   return b;
 }
@@ -201,11 +203,9 @@ void contact_pass(const contact_view<Real>& cv, const contact_candidates& cand,
         return;
       }
       // unstrained: r0 = R(theta_ij)^T r_ij
-      const Real cs = Real(1) - b.h;
       const std::size_t o = std::size_t(cnt) * stride + i;
       cv.j[o] = std::int32_t(j);
-      cv.r0x[o] = cs * b.rx + b.sn * b.ry;
-      cv.r0y[o] = cs * b.ry - b.sn * b.rx;
+      unrotate(b.q, Real(1), b.rx, b.ry, cv.r0x[o], cv.r0y[o]);
       const Real inv = Real(1) / std::sqrt(b.rr);
       cv.inv_r0[o] = inv;
       const Real w0 = pc.re * inv - Real(1);
@@ -287,9 +287,11 @@ void contact_pass(const contact_view<Real>& cv, const contact_candidates& cand,
       const Real kn = ((pc.k_normal * mub) * cv.w[o]) * (inv_r0 * inv_r0);
       if (slip) {
         const Real scale = tmax / tau;
-        const Real kk = Real(1) - scale, cs = Real(1) - b.h;
-        cv.r0x[o] = cv.r0x[o] + kk * (cs * usx + b.sn * usy);
-        cv.r0y[o] = cv.r0y[o] + kk * (cs * usy - b.sn * usx);
+        const Real kk = Real(1) - scale;
+        Real dx, dy;  // R(theta_ij)^T u^s
+        unrotate(b.q, Real(1), usx, usy, dx, dy);
+        cv.r0x[o] = cv.r0x[o] + kk * dx;
+        cv.r0y[o] = cv.r0y[o] + kk * dy;
         ex = cn * nx + scale * usx;
         ey = cn * ny + scale * usy;
         ++slipped;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "pair_terms.hpp"
+
 namespace mpsquake {
 
 namespace {
@@ -18,14 +20,13 @@ bond_d bond_at(const model<Real>& m, std::size_t i, int k) {
   const std::size_t j = std::size_t(m.nbr[off]);
   const double dux = double(s.ux[j]) - double(s.ux[i]);
   const double duy = double(s.uy[j]) - double(s.uy[i]);
-  const double t = 0.5 * (double(s.th[i]) + double(s.th[j]));
   const double r0x = m.r0x[off], r0y = m.r0y[off];
   bond_d b;
   b.rx = r0x + dux;
   b.ry = r0y + duy;
-  const double h = 2 * std::sin(0.5 * t) * std::sin(0.5 * t), sn = std::sin(t);
-  b.ex = dux + h * r0x + sn * r0y;
-  b.ey = duy - sn * r0x + h * r0y;
+  const detail::bond_rotation<double> q = detail::rotation_of<double>(
+      double(s.qs[i]), double(s.qc[i]), double(s.qs[j]), double(s.qc[j]));
+  detail::strain_of(dux, duy, r0x, r0y, q, b.ex, b.ey);
   b.inv_r0 = m.inv_r0[off];
   b.w = std::max(m.re * b.inv_r0 - 1, 0.0);
   if (j == i) b.w = 0;  // missing neighbour
@@ -121,14 +122,12 @@ void virial_stress(const model<Real>& m, const neighbour_view<Real>& nvb,
   };
   auto kin = [&](std::size_t i, std::size_t j, double sx, double sy, double r0x, double r0y) {
     const double dux = double(s.ux[j]) - double(s.ux[i]), duy = double(s.uy[j]) - double(s.uy[i]);
-    const double sig = double(s.qs[i]) * double(s.qc[j]) + double(s.qc[i]) * double(s.qs[j]);
-    const double gam = double(s.qc[i]) * double(s.qc[j]) - double(s.qs[i]) * double(s.qs[j]);
-    const double h = 2 * sig * sig, sn = 2 * sig * gam;
+    const detail::bond_rotation<double> q = detail::rotation_of<double>(
+        double(s.qs[i]), double(s.qc[i]), double(s.qs[j]), double(s.qc[j]));
     pk b;
     b.rx = sx + dux;
     b.ry = sy + duy;
-    b.ex = ((dux + (sx - r0x)) + h * r0x) + sn * r0y;
-    b.ey = ((duy + (sy - r0y)) - sn * r0x) + h * r0y;
+    detail::strain_of(dux, duy, sx, sy, r0x, r0y, q, b.ex, b.ey);
     b.rr = b.rx * b.rx + b.ry * b.ry;
     return b;
   };

@@ -11,6 +11,7 @@
 #include <cstddef>
 
 #include "mpsquake/failure.hpp"
+#include "pair_terms.hpp"
 
 namespace mpsquake::detail {
 
@@ -23,7 +24,8 @@ struct failure_body {
   struct kin {
     I j;
     std::ptrdiff_t j0;  // >= 0: the neighbours are j0 .. j0 + W - 1 (a run), else gathered
-    B ex, ey, rx, ry, rr, w, inv_r0, r0x, r0y, h, sn;
+    B ex, ey, rx, ry, rr, w, inv_r0, r0x, r0y;
+    bond_rotation<B> q;  // h = 1 - cos, sn = sin of theta_ij (pair_terms.hpp)
   };
 
   // neighbour data of a slot: one contiguous load on a run (nv.runs), else a
@@ -32,10 +34,8 @@ struct failure_body {
     return b.j0 >= 0 ? P::load_run(a + b.j0) : P::gather(a, b.j);
   }
 
-  // u_ij = r_ij - R(theta_ij) r0 with r_ij = sep + (u_j - u_i):
-  //   u = (du + (sep - r0)) + (1 - cos) r0 + sin J^T r0
-  // (for r0 = sep this is the elastic kernels' du + (1 - cos) r0 + sin J^T r0,
-  // bitwise: sep - r0 = 0 and du + 0 = du).
+  // u_ij = r_ij - R(theta_ij) r0 with r_ij = sep + (u_j - u_i) (pair_terms.hpp,
+  // the slipped form: for r0 = sep the elastic kernels' u bit for bit).
   // off: slot k of the batch at i, nv.at(k, i) (either layout of the view);
   // Lat: sep and inv_r0 from the per-slot constants (bs.slot_*)
   template <bool Lat>
@@ -43,7 +43,6 @@ struct failure_body {
                                const state_view<Real>& s, const B& uxi, const B& uyi,
                                const B& qsi, const B& qci, std::size_t i, int k,
                                std::size_t off, Real pc_re) {
-    const B two = P::set1(Real(2));
     kin b;
     b.j = P::load_index(nv.j + off);
     b.j0 = -1;
@@ -53,12 +52,7 @@ struct failure_body {
     }
     const B dux = fetch(s.ux, b) - uxi;
     const B duy = fetch(s.uy, b) - uyi;
-    const B qsj = fetch(s.qs, b);
-    const B qcj = fetch(s.qc, b);
-    const B sig = qsi * qcj + qci * qsj;
-    const B gam = qci * qcj - qsi * qsj;
-    b.h = two * (sig * sig);
-    b.sn = two * (sig * gam);
+    b.q = rotation_of(qsi, qci, fetch(s.qs, b), fetch(s.qc, b));
     B sx, sy;
     if constexpr (Lat) {
       sx = P::set1(bs.slot_sepx[k]);
@@ -83,8 +77,7 @@ struct failure_body {
     }
     b.rx = sx + dux;
     b.ry = sy + duy;
-    b.ex = ((dux + (sx - b.r0x)) + b.h * b.r0x) + b.sn * b.r0y;
-    b.ey = ((duy + (sy - b.r0y)) - b.sn * b.r0x) + b.h * b.r0y;
+    strain_of(dux, duy, sx, sy, b.r0x, b.r0y, b.q, b.ex, b.ey);
     b.rr = b.rx * b.rx + b.ry * b.ry;
     return b;
   }
@@ -155,9 +148,10 @@ struct failure_body {
         if (any_slip) {
           const B scale = P::select(slip, tmax / P::select(slip, tau, one), one);
           const B kk = one - scale;
-          const B cs = one - b.h;  // cos(theta_ij)
-          r0x = P::select(slip, b.r0x + kk * (cs * usx + b.sn * usy), b.r0x);
-          r0y = P::select(slip, b.r0y + kk * (cs * usy - b.sn * usx), b.r0y);
+          B dx, dy;  // R(theta_ij)^T u^s
+          unrotate(b.q, one, usx, usy, dx, dy);
+          r0x = P::select(slip, b.r0x + kk * dx, b.r0x);
+          r0y = P::select(slip, b.r0y + kk * dy, b.r0y);
           ex = P::select(slip, c * nx + scale * usx, b.ex);
           ey = P::select(slip, c * ny + scale * usy, b.ey);
         }

@@ -4,29 +4,9 @@
 #include <stdexcept>
 
 #include "failure_body.hpp"
+#include "lane_pack.hpp"
 
 namespace mpsquake::detail {
-
-template <class Real>
-struct scalar_pack {
-  using B = Real;
-  using I = index_t<Real>;
-  static constexpr std::size_t W = 1;
-  static B set1(Real v) { return v; }
-  static B load(const Real* a) { return *a; }
-  static void store(Real* a, B v) { *a = v; }
-  static B load_run(const Real* a) { return *a; }
-  static I load_index(const I* a) { return *a; }
-  static B gather(const Real* a, I j) { return a[j]; }
-  static B sqrt(B v) { return std::sqrt(v); }
-  static B max(B a, B b) { return a > b ? a : b; }
-  static B neg(B a) { return -a; }
-  static B select(bool m, B a, B b) { return m ? a : b; }
-  static bool land(bool a, bool b) { return a && b; }
-  static bool lor(bool a, bool b) { return a || b; }
-  static bool lnot(bool a) { return !a; }
-  static bool any(bool a) { return a; }
-};
 
 template <class Real>
 failure_table<Real> failure_scalar_table() {

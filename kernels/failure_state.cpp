@@ -27,7 +27,7 @@ bond_state<Real> bond_state<Real>::from_model(const model<Real>& m) {
       const Real inv = lat ? nv.lattice_inv_r0[k] : nv.inv_r0[off];
       const std::size_t j = std::size_t(nv.j[off]);
       b.j[off] = nv.j[off];
-      // the weight exactly as the elastic kernels compute it (elastic_scalar.cpp)
+      // the weight exactly as the elastic kernels compute it (elastic_body.hpp, weight)
       const Real w0 = Real(m.re) * inv - Real(1);
       Real w = w0 > Real(0) ? w0 : Real(0);
       if (lat && j == i) w = Real(0);

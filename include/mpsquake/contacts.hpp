@@ -6,8 +6,9 @@
 // failure.hpp), so it starts unstrained. A contact carries the normal
 // (compression only) and shear terms of Eqs. 8-9 with mu_ij, no cohesion
 // (tau_max = sigma^n tan(phi_ij), the shear returned exactly onto it as for a
-// bond) and no pressure term; it is dropped when the particles separate
-// (c_ij > 0). This is DEM's contact.
+// bond) and no pressure term. While extended (c_ij > 0) it carries no force;
+// it is dropped when the particles are no longer closer than the contact
+// distance. This is DEM's contact.
 //
 // Storage: per particle a fixed number of contact slots (slot-major: slot q
 // of particle i at q * stride + i), each particle holding its own side of

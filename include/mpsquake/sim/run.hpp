@@ -57,7 +57,7 @@ struct run_result {
   double setup_seconds = 0;    ///< lattice, step estimate, before the first step
   double lattice_seconds = 0;  ///< of setup_seconds: building the particles and bonds
   double dt_seconds = 0;       ///< of setup_seconds: the stable-step estimate
-  // scenes with failure, gravity or a container (sim/run_failure.cpp)
+  // scenes with failure, gravity or a container (the failure stepper of sim/simulation.cpp)
   bool failure = false;        ///< ran the failure step
   double static_time = 0;      ///< simulated time of the static stage under gravity (s)
   std::int64_t static_broken = 0;  ///< bonds broken during the static stage

@@ -62,9 +62,9 @@ struct simulation_options {
 
 /// Read views of the particle state, in storage order (which a scene with
 /// failure may change as it re-sorts; `id` gives each particle's identity).
-/// Valid until the next step. Holes of the storage have id < 0.
+/// Valid until the next step.
 struct particle_state_view {
-  std::size_t n = 0;  ///< storage slots (particles and holes)
+  std::size_t n = 0;  ///< particles
   bool single = false;  ///< true: the float arrays are set, else the double ones
   const std::int32_t* id = nullptr;
   const std::int32_t* material = nullptr;

@@ -1,0 +1,386 @@
+// kernels/elastic_body.hpp: the elastic kernels (kernels.hpp), written once
+// for any lane pack P (lane_pack.hpp): P = scalar_pack<Real> is the scalar
+// reference twin (elastic_scalar.cpp), P = simd_pack<Real, Arch> the kernel
+// of one instruction set (elastic_<isa>.cpp). One source, so the operation
+// order is the same; with fma contraction off and the lane-independent
+// sin/cos of sincos.hpp every kernel equals its twin bit for bit.
+//
+// Lanes: lane l of a batch is particle i + l of the model's order (rows or
+// Morton); per-particle data and the blocked neighbour tables (slot k of
+// particle i at nv.at(k, i)) are loaded aligned, the neighbours' data as a
+// contiguous run where the run table has one, else gathered by index. The
+// tables are full lists, so a batch writes only its own particles: no
+// scatter, no colouring, no atomics, and any partition of the particle range
+// gives bitwise the same result.
+//
+// Padding: slots beyond a particle's bond count point at the particle itself
+// with |r0| = re, so w = 0 exactly and the slot adds +0 to every sum; padding
+// particles have inv_m = inv_i = 0 and never move.
+#pragma once
+#include <cstddef>
+
+#include "kernel_table.hpp"
+#include "pair_terms.hpp"
+#include "sincos.hpp"
+
+#if !defined(MPSQUAKE_ALWAYS_INLINE)
+#if defined(__GNUC__)
+#define MPSQUAKE_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define MPSQUAKE_ALWAYS_INLINE inline
+#endif
+#endif
+
+namespace mpsquake::detail {
+
+template <class Real, class P>
+struct elastic_body {
+  using B = typename P::B;
+  using I = typename P::I;
+  using S = typename P::S;
+  static constexpr std::size_t W = P::W;
+
+  struct own {
+    B ux, uy, qs, qc;
+  };
+  // Bond kinematics of slot k of the batch (Eqs. 1-4, pair_terms.hpp)
+  struct kin {
+    B ex, ey;  // u_ij, the rigid rotation removed
+    B rx, ry;  // r_ij
+    B rr;      // |r_ij|^2
+    B w;       // weight max(re/|r0| - 1, 0) (Eq. 10)
+    B inv_r0;
+    I j;                // the lanes' neighbours (a row of the table, or the index)
+    std::ptrdiff_t j0;  // >= 0: neighbours are j0 .. j0 + W - 1 (contiguous), else gathered
+  };
+
+  // neighbour data of a slot: one contiguous load when the run table says the
+  // lanes' neighbours are consecutive, else a gather (the same values)
+  MPSQUAKE_ALWAYS_INLINE static B fetch(const Real* a, const kin& b) {
+    return b.j0 >= 0 ? P::load_run(a + b.j0) : P::gather(a, b.j);
+  }
+
+  MPSQUAKE_ALWAYS_INLINE static own load_own(const state_view<Real>& s, std::size_t i) {
+    return {P::load(s.ux + i), P::load(s.uy + i), P::load(s.qs + i), P::load(s.qc + i)};
+  }
+
+  // Where slot k of the batch at i finds its neighbours: a contiguous run
+  // (j0 >= 0, from the run table) or the indices for a gather.
+  MPSQUAKE_ALWAYS_INLINE static void locate(const neighbour_view<Real>& nv, int k, std::size_t i,
+                                            kin& b) {
+    b.j0 = -1;
+    if (nv.runs) {
+      const std::int32_t r = nv.runs[(i / max_lanes) * std::size_t(nv.slots) + std::size_t(k)];
+      if (r >= 0) b.j0 = std::ptrdiff_t(r) + std::ptrdiff_t(i % max_lanes);
+    }
+    b.j = P::load_index(nv.j + nv.at(k, i));
+  }
+
+  // Reference vector and 1/|r0| of slot k: per-slot constants (lattice
+  // layout) or per-slot arrays (general layout).
+  template <bool Lattice>
+  MPSQUAKE_ALWAYS_INLINE static void reference(const neighbour_view<Real>& nv, int k,
+                                               std::size_t i, B& r0x, B& r0y, B& inv_r0) {
+    if constexpr (Lattice) {
+      r0x = P::set1(nv.lattice_r0x[k]);
+      r0y = P::set1(nv.lattice_r0y[k]);
+      inv_r0 = P::set1(nv.lattice_inv_r0[k]);
+    } else {
+      const std::size_t off = nv.at(k, i);
+      r0x = P::load(nv.r0x + off);
+      r0y = P::load(nv.r0y + off);
+      inv_r0 = P::load(nv.inv_r0 + off);
+    }
+  }
+
+  // Weight w = max(re/|r0| - 1, 0) (Eq. 10), so general padding slots (just
+  // outside re) weigh 0; also 0 for a missing neighbour of the lattice layout
+  // (a slot pointing at its own particle; a contiguous run never does).
+  template <bool Lattice>
+  MPSQUAKE_ALWAYS_INLINE static B weight(const kin& b, const B& re, const B& inv_r0, const S& self) {
+    B w = P::max(re * inv_r0 - P::set1(Real(1)), P::set1(Real(0)));
+    if constexpr (Lattice) {
+      if (b.j0 < 0) w = P::zero_where_self(w, b.j, self);
+    }
+    return w;
+  }
+
+  template <bool Lattice>
+  MPSQUAKE_ALWAYS_INLINE static kin kinematics(const neighbour_view<Real>& nv, const state_view<Real>& s,
+                                               const own& o, const B& re, int k, std::size_t i,
+                                               const S& self) {
+    kin b;
+    locate(nv, k, i, b);
+    const B dux = fetch(s.ux, b) - o.ux;
+    const B duy = fetch(s.uy, b) - o.uy;
+    const bond_rotation<B> q = rotation_of(o.qs, o.qc, fetch(s.qs, b), fetch(s.qc, b));
+    B r0x, r0y;
+    reference<Lattice>(nv, k, i, r0x, r0y, b.inv_r0);
+    b.rx = r0x + dux;
+    b.ry = r0y + duy;
+    strain_of(dux, duy, r0x, r0y, q, b.ex, b.ey);
+    b.rr = b.rx * b.rx + b.ry * b.ry;
+    b.w = weight<Lattice>(b, re, b.inv_r0, self);
+    return b;
+  }
+
+  // p_i (Eq. 13) from c_ij (Eq. 5); 0 - x as xsimd negates
+  template <bool L>
+  static void pressure_t(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                         const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
+                         std::size_t begin, std::size_t end) {
+    const B re = P::set1(pc.re);
+    const B kp = P::set1(pc.k_pressure);
+    const S lanes = P::lanes();
+    for (std::size_t i = begin; i < end; i += W) {
+      const own o = load_own(s, i);
+      const S self = P::self(i, lanes);  // lattice layout: own index per lane
+      B acc = P::set1(Real(0));
+      for (int k = 0; k < nv.slots; ++k) {
+        const kin b = kinematics<L>(nv, s, o, re, k, i, self);
+        const B c = (b.ex * b.rx + b.ey * b.ry) / P::sqrt(b.rr);
+        acc = acc + (b.w * c) * b.inv_r0;
+      }
+      P::store(p + i, (P::set1(Real(0)) - P::load(mv.lam + i) * kp) * acc);
+    }
+  }
+
+  // Restoring force and torque of the batch (Eqs. 8, 9, 12, 16):
+  // (k_n / 2) (mu_i + mu_j) == k_n ((mu_i + mu_j) / 2) bitwise
+  template <bool L>
+  MPSQUAKE_ALWAYS_INLINE static void pair_sum(const neighbour_view<Real>& nv,
+                                              const material_view<Real>& mv,
+                                              const state_view<Real>& s, const pair_coeffs<Real>& pc,
+                                              const Real* p, std::size_t i, const S& lanes, B& fx,
+                                              B& fy, B& tq) {
+    const B re = P::set1(pc.re);
+    const B half = P::set1(Real(0.5));
+    const B kh = P::set1(pc.k_normal * Real(0.5));
+    const B kpf = P::set1(pc.k_pressure_force);
+    const own o = load_own(s, i);
+    const S self = P::self(i, lanes);
+    const B mui = P::load(mv.mu + i);
+    const B pi = P::load(p + i);
+    fx = P::set1(Real(0));
+    fy = P::set1(Real(0));
+    tq = P::set1(Real(0));
+    for (int k = 0; k < nv.slots; ++k) {
+      const kin b = kinematics<L>(nv, s, o, re, k, i, self);
+      const B kn = ((kh * (mui + fetch(mv.mu, b))) * b.w) * (b.inv_r0 * b.inv_r0);
+      const B kp = ((kpf * b.w) * (pi + fetch(p, b))) / b.rr;
+      fx = fx + (kn * b.ex - kp * b.rx);
+      fy = fy + (kn * b.ey - kp * b.ry);
+      tq = tq + kn * (b.rx * b.ey - b.ry * b.ex);
+    }
+    tq = half * tq;
+  }
+
+  template <bool L>
+  static void force_t(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                      const state_view<Real>& s, const pair_coeffs<Real>& pc, const Real* p,
+                      const force_view<Real>& out, std::size_t begin, std::size_t end) {
+    const S lanes = P::lanes();
+    for (std::size_t i = begin; i < end; i += W) {
+      B fx, fy, tq;
+      pair_sum<L>(nv, mv, s, pc, p, i, lanes, fx, fy, tq);
+      P::store(out.fx + i, fx);
+      P::store(out.fy + i, fy);
+      P::store(out.tq + i, tq);
+    }
+  }
+
+  // Leapfrog (Eqs. 17-20): v_{n+1/2} = v_{n-1/2} + dt f_n / m;
+  // u_{n+1} = u_n + dt v_{n+1/2}; sin and cos of theta/4 for the next step.
+  MPSQUAKE_ALWAYS_INLINE static void advance_to(const state_view<Real>& s,
+                                                const velocity_view<Real>& v,
+                                                const state_out<Real>& o, const B& dt,
+                                                std::size_t i, const B& vx, const B& vy,
+                                                const B& om) {
+    const B quarter = P::set1(Real(0.25));
+    P::store(v.vx + i, vx);
+    P::store(v.vy + i, vy);
+    P::store(v.om + i, om);
+    P::store(o.ux + i, P::load(s.ux + i) + dt * vx);
+    P::store(o.uy + i, P::load(s.uy + i) + dt * vy);
+    const B th = P::load(s.th + i) + dt * om;
+    P::store(o.th + i, th);
+    B sq, cq;
+    sincos_generic<Real, B>(
+        th * quarter, sq, cq, [](const B& x) { return P::nearby(x); },
+        [](const auto& cnd, const B& a, const B& b) { return P::select(cnd, a, b); });
+    P::store(o.qs + i, sq);
+    P::store(o.qc + i, cq);
+  }
+
+  MPSQUAKE_ALWAYS_INLINE static void advance(const material_view<Real>& mv, const state_view<Real>& s,
+                                             const velocity_view<Real>& v, const state_out<Real>& o,
+                                             const B& dt, std::size_t i, const B& fx, const B& fy,
+                                             const B& tq) {
+    const B vx = P::load(v.vx + i) + dt * (fx * P::load(mv.inv_m + i));
+    const B vy = P::load(v.vy + i) + dt * (fy * P::load(mv.inv_m + i));
+    const B om = P::load(v.om + i) + dt * (tq * P::load(mv.inv_i + i));
+    advance_to(s, v, o, dt, i, vx, vy, om);
+  }
+
+  // Rayleigh damping (Eqs. 25-30; kernels.hpp,
+  // pressure_force_integrate_damped_pass): the stiffness part from the
+  // force difference, the mass part on the centred velocity.
+  MPSQUAKE_ALWAYS_INLINE static void advance_damped(const material_view<Real>& mv,
+                                                    const state_view<Real>& s,
+                                                    const damping_view<Real>& d,
+                                                    const velocity_view<Real>& v,
+                                                    const state_out<Real>& o, const B& dt,
+                                                    std::size_t i, const B& fx, const B& fy,
+                                                    const B& tq) {
+    const B one = P::set1(Real(1)), half = P::set1(Real(0.5));
+    const B ha = half * (P::load(d.alpha + i) * dt);
+    const B keep = (one - ha) / (one + ha);
+    const B gain = dt / (one + ha);
+    const B bdt = P::load(d.beta + i) / dt;
+    const B dx = fx + bdt * (fx - P::load(d.prev.fx + i));
+    const B dy = fy + bdt * (fy - P::load(d.prev.fy + i));
+    const B dq = tq + bdt * (tq - P::load(d.prev.tq + i));
+    P::store(d.prev.fx + i, fx);
+    P::store(d.prev.fy + i, fy);
+    P::store(d.prev.tq + i, tq);
+    const B vx = keep * P::load(v.vx + i) + gain * (dx * P::load(mv.inv_m + i));
+    const B vy = keep * P::load(v.vy + i) + gain * (dy * P::load(mv.inv_m + i));
+    const B om = keep * P::load(v.om + i) + gain * (dq * P::load(mv.inv_i + i));
+    advance_to(s, v, o, dt, i, vx, vy, om);
+  }
+
+  static void integrate(const material_view<Real>& mv, const state_view<Real>& s,
+                        const force_view<Real>& f, const velocity_view<Real>& v,
+                        const state_out<Real>& o, const step_params<Real>& sp, std::size_t begin,
+                        std::size_t end) {
+    const B dt = P::set1(sp.dt);
+    for (std::size_t i = begin; i < end; i += W)
+      advance(mv, s, v, o, dt, i, P::load(f.fx + i), P::load(f.fy + i), P::load(f.tq + i));
+  }
+
+  // the layout is chosen once per call, outside the loops
+  static void pressure(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                       const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
+                       std::size_t b, std::size_t e) {
+    nv.lattice_r0x ? pressure_t<true>(nv, mv, s, pc, p, b, e) : pressure_t<false>(nv, mv, s, pc, p, b, e);
+  }
+  static void force(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                    const state_view<Real>& s, const pair_coeffs<Real>& pc, const Real* p,
+                    const force_view<Real>& out, std::size_t b, std::size_t e) {
+    nv.lattice_r0x ? force_t<true>(nv, mv, s, pc, p, out, b, e)
+                   : force_t<false>(nv, mv, s, pc, p, out, b, e);
+  }
+
+  // ---- the solver's two-pass split (kernels.hpp: bond_pass and
+  // pressure_force_integrate_pass): pass 1 forms the pressure and the elastic
+  // pair force and torque from one evaluation of the bond kinematics; pass 2
+  // adds the pressure force, which needs the neighbours' p (only r_ij, no
+  // rotation), and integrates.
+
+  template <bool L>
+  static void bond_t(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                     const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
+                     const force_view<Real>& f, std::size_t begin, std::size_t end) {
+    const B re = P::set1(pc.re);
+    const B kp = P::set1(pc.k_pressure);
+    const B half = P::set1(Real(0.5));
+    const B kh = P::set1(pc.k_normal * Real(0.5));
+    const S lanes = P::lanes();
+    for (std::size_t i = begin; i < end; i += W) {
+      const own o = load_own(s, i);
+      const S self = P::self(i, lanes);
+      const B mui = P::load(mv.mu + i);
+      B acc = P::set1(Real(0)), fx = P::set1(Real(0)), fy = P::set1(Real(0)), tq = P::set1(Real(0));
+      for (int k = 0; k < nv.slots; ++k) {
+        const kin b = kinematics<L>(nv, s, o, re, k, i, self);
+        const B c = (b.ex * b.rx + b.ey * b.ry) / P::sqrt(b.rr);
+        acc = acc + (b.w * c) * b.inv_r0;
+        const B kn = ((kh * (mui + fetch(mv.mu, b))) * b.w) * (b.inv_r0 * b.inv_r0);
+        fx = fx + kn * b.ex;
+        fy = fy + kn * b.ey;
+        tq = tq + kn * (b.rx * b.ey - b.ry * b.ex);
+      }
+      tq = half * tq;
+      P::store(p + i, (P::set1(Real(0)) - P::load(mv.lam + i) * kp) * acc);
+      P::store(f.fx + i, fx);
+      P::store(f.fy + i, fy);
+      P::store(f.tq + i, tq);
+    }
+  }
+
+  template <bool L, bool Damped>
+  static void pressure_integrate_t(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                                   const state_view<Real>& s, const pair_coeffs<Real>& pc,
+                                   const Real* p, const force_view<Real>& f,
+                                   const damping_view<Real>& d, const velocity_view<Real>& v,
+                                   const state_out<Real>& o, const step_params<Real>& sp,
+                                   const force_view<Real>& store, std::size_t begin,
+                                   std::size_t end) {
+    const B re = P::set1(pc.re);
+    const B kpf = P::set1(pc.k_pressure_force);
+    const B dt = P::set1(sp.dt);
+    const S lanes = P::lanes();
+    for (std::size_t i = begin; i < end; i += W) {
+      const B uxi = P::load(s.ux + i), uyi = P::load(s.uy + i);
+      const B pi = P::load(p + i);
+      const S self = P::self(i, lanes);
+      B fx = P::load(f.fx + i), fy = P::load(f.fy + i);
+      const B tq = P::load(f.tq + i);
+      for (int k = 0; k < nv.slots; ++k) {
+        kin b;  // only j, j0 are used here
+        locate(nv, k, i, b);
+        B r0x, r0y, inv_r0;
+        reference<L>(nv, k, i, r0x, r0y, inv_r0);
+        const B rx = r0x + (fetch(s.ux, b) - uxi);
+        const B ry = r0y + (fetch(s.uy, b) - uyi);
+        const B rr = rx * rx + ry * ry;
+        const B w = weight<L>(b, re, inv_r0, self);
+        const B kp = ((kpf * w) * (pi + fetch(p, b))) / rr;
+        fx = fx - kp * rx;
+        fy = fy - kp * ry;
+      }
+      if (store.fx) {
+        P::store(store.fx + i, fx);
+        P::store(store.fy + i, fy);
+        P::store(store.tq + i, tq);
+      }
+      if constexpr (Damped)
+        advance_damped(mv, s, d, v, o, dt, i, fx, fy, tq);
+      else
+        advance(mv, s, v, o, dt, i, fx, fy, tq);
+    }
+  }
+
+  static void bond(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                   const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
+                   const force_view<Real>& f, std::size_t b, std::size_t e) {
+    nv.lattice_r0x ? bond_t<true>(nv, mv, s, pc, p, f, b, e) : bond_t<false>(nv, mv, s, pc, p, f, b, e);
+  }
+  static void pressure_integrate(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                                 const state_view<Real>& s, const pair_coeffs<Real>& pc,
+                                 const Real* p, const force_view<Real>& f,
+                                 const velocity_view<Real>& v, const state_out<Real>& o,
+                                 const step_params<Real>& sp, const force_view<Real>& store,
+                                 std::size_t b, std::size_t e) {
+    nv.lattice_r0x
+        ? pressure_integrate_t<true, false>(nv, mv, s, pc, p, f, {}, v, o, sp, store, b, e)
+        : pressure_integrate_t<false, false>(nv, mv, s, pc, p, f, {}, v, o, sp, store, b, e);
+  }
+  static void pressure_integrate_damped(const neighbour_view<Real>& nv,
+                                        const material_view<Real>& mv, const state_view<Real>& s,
+                                        const pair_coeffs<Real>& pc, const Real* p,
+                                        const force_view<Real>& f, const damping_view<Real>& d,
+                                        const velocity_view<Real>& v, const state_out<Real>& o,
+                                        const step_params<Real>& sp, std::size_t b,
+                                        std::size_t e) {
+    nv.lattice_r0x
+        ? pressure_integrate_t<true, true>(nv, mv, s, pc, p, f, d, v, o, sp, {}, b, e)
+        : pressure_integrate_t<false, true>(nv, mv, s, pc, p, f, d, v, o, sp, {}, b, e);
+  }
+
+  static kernel_table<Real> table() {
+    return {&pressure, &force, &integrate, &bond, &pressure_integrate, &pressure_integrate_damped};
+  }
+};
+
+}  // namespace mpsquake::detail
