@@ -415,10 +415,10 @@ void BM_SceneStep(benchmark::State& st, bool boundary, bool damping, unsigned th
   st.SetLabel(std::string(isa_name(best_isa())));
 }
 
-// Diagnostic: the same solver step without the oneTBB flow graph. The solver
-// builds its graph only for a tbb_executor; through this forwarding executor
-// it runs the same two nodes in order, each through executor::parallel_for
-// on the same tbb_executor.
+// Diagnostic: the same solver step without the oneTBB flow graph. This
+// forwarding executor keeps the default executor::plan, so the solver's
+// stages run in table order, each through executor::parallel_for on the same
+// tbb_executor.
 class forwarding_executor final : public executor {
  public:
   explicit forwarding_executor(executor& e) : e_(e) {}

@@ -3,13 +3,34 @@
 
 #include <algorithm>
 #include <memory>
+#include <vector>
 #include <tbb/blocked_range.h>
+#include <tbb/flow_graph.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 
 namespace mpsquake {
+
+namespace {
+// The default plan: the stages in table order on the calling thread.
+class in_order_plan final : public stage_plan {
+ public:
+  in_order_plan(executor& ex, stage_list& s) : ex_(ex), s_(s) {}
+  void run() override {
+    for (std::size_t k = 0; k < s_.size(); ++k) s_.run(k, ex_);
+  }
+
+ private:
+  executor& ex_;
+  stage_list& s_;
+};
+}  // namespace
+
+std::unique_ptr<stage_plan> executor::plan(stage_list& stages) {
+  return std::make_unique<in_order_plan>(*this, stages);
+}
 
 void serial_executor::parallel_for(std::size_t n, std::size_t grain, range_fn body) {
   grain = std::max<std::size_t>(grain, 1);
@@ -53,8 +74,59 @@ void tbb_executor::parallel_for(std::size_t n, std::size_t grain, range_fn body)
   impl_->arena.execute(run);  // runs in place when called from inside the arena
 }
 
-void tbb_executor::run_impl(range_fn f) {
-  impl_->arena.execute([&] { f(0, 0); });
+namespace {
+// The oneTBB plan: a flow graph of continue_nodes, one per stage, built (and
+// destroyed) in the executor's arena. A stage's loops run through
+// tbb_executor::parallel_for, in place in the arena.
+class flow_graph_plan final : public stage_plan {
+  using node = tbb::flow::continue_node<tbb::flow::continue_msg>;
+
+ public:
+  flow_graph_plan(tbb::task_arena& arena, executor& ex, stage_list& s) : arena_(arena), ex_(ex), s_(s) {
+    arena_.execute([&] { build(); });
+  }
+  ~flow_graph_plan() override {
+    arena_.execute([&] { nodes_.clear(); g_.reset(); });
+  }
+  void run() override {
+    try {
+      arena_.execute([&] {
+        for (node* r : roots_) r->try_put(tbb::flow::continue_msg());
+        g_->wait_for_all();
+      });
+    } catch (...) {  // a stage threw: the graph is cancelled; a new one for the next step
+      arena_.execute([&] {
+        nodes_.clear();
+        g_.reset();
+        build();
+      });
+      throw;
+    }
+  }
+
+ private:
+  void build() {
+    g_ = std::make_unique<tbb::flow::graph>();
+    roots_.clear();
+    for (std::size_t k = 0; k < s_.size(); ++k) {
+      nodes_.push_back(std::make_unique<node>(*g_, [this, k](const tbb::flow::continue_msg&) { s_.run(k, ex_); }));
+      const std::uint64_t a = s_.after(k);
+      if (a == 0) roots_.push_back(nodes_.back().get());
+      for (std::size_t j = 0; j < k; ++j)
+        if (a >> j & 1) tbb::flow::make_edge(*nodes_[j], *nodes_[k]);
+    }
+  }
+  tbb::task_arena& arena_;
+  executor& ex_;
+  stage_list& s_;
+  std::unique_ptr<tbb::flow::graph> g_;
+  std::vector<std::unique_ptr<node>> nodes_;
+  std::vector<node*> roots_;
+};
+}  // namespace
+
+std::unique_ptr<stage_plan> tbb_executor::plan(stage_list& stages) {
+  return std::make_unique<flow_graph_plan>(impl_->arena, *this, stages);
 }
 
 }  // namespace mpsquake

@@ -4,7 +4,7 @@ find_package(tomlplusplus REQUIRED)
 enable_language(C)  # FindHDF5 probes with a C compiler
 find_package(HDF5 REQUIRED COMPONENTS C)
 
-add_library(mpsquake_sim solver.cpp failure_solver.cpp verification.cpp scenes.cpp verification_lattice.cpp
+add_library(mpsquake_sim solver.cpp failure_solver.cpp failure_step.cpp verification.cpp scenes.cpp verification_lattice.cpp
             verification_rayleigh.cpp verification_cantilever.cpp
             motion.cpp scene_file.cpp scene/toml_reader.cpp scene/overrides.cpp
             scene/geometry_checks.cpp scene/read_lattice.cpp scene/read_materials.cpp

@@ -1,22 +1,53 @@
 // sim/solver.cpp: the elastic step graph.
 #include "mpsquake/sim/solver.hpp"
 
+#include <iterator>
 #include <stdexcept>
-#include <tbb/flow_graph.h>
 
 namespace mpsquake {
 
+// The step's table. Dependencies follow from reads and writes
+// (step_table.hpp): bond and boundary: save may run together; the rest is a
+// chain.
 template <class Real>
-struct elastic_solver<Real>::graph {
-  tbb::flow::graph g;
-  tbb::flow::continue_node<tbb::flow::continue_msg> pressure;
-  tbb::flow::continue_node<tbb::flow::continue_msg> force;
-  explicit graph(elastic_solver& s)
-      : pressure(g, [&s](const tbb::flow::continue_msg&) { s.run_pressure(); }),
-        force(g, [&s](const tbb::flow::continue_msg&) { s.run_force(); }) {
-    tbb::flow::make_edge(pressure, force);
-  }
-};
+std::span<const stage<elastic_solver<Real>>> elastic_solver<Real>::stages() {
+  using S = elastic_solver;
+  using A = elastic_array;
+  static constexpr stage<S> table[] = {
+      {.name = "bond: p and the elastic pair force and torque",
+       .reads = arrays({A::neighbours, A::state, A::material, A::clock}),
+       .writes = arrays({A::p, A::f}),
+       .chunk = [](S& s, std::size_t b, std::size_t e) { s.bond_chunk(b, e); }},
+      {.name = "boundary: save v^{n-1/2}",
+       .reads = arrays({A::boundary, A::v}),
+       .writes = arrays({A::boundary_v}),
+       .once = [](S& s) { s.save_boundaries(); return false; },
+       .needed = [](const S& s) { return !s.boundaries_.empty(); }},
+      {.name = "pressure force + integrate",
+       .reads = arrays({A::neighbours, A::state, A::material, A::p, A::f, A::v, A::damping, A::g_prev, A::clock}),
+       .writes = arrays({A::f, A::v, A::g_prev, A::next_state}),
+       .chunk = [](S& s, std::size_t b, std::size_t e) { s.integrate_chunk(b, e); }},
+      {.name = "boundary: dashpots and 2E input at t_n",
+       .reads = arrays({A::boundary, A::boundary_v, A::state, A::material, A::damping, A::v, A::clock}),
+       .writes = arrays({A::v, A::next_state}),
+       .once = [](S& s) { s.apply_boundaries(); return false; },
+       .needed = [](const S& s) { return !s.boundaries_.empty(); }},
+      {.name = "swap: cur ^= 1, t += dt",
+       .reads = arrays({A::clock}),
+       .writes = arrays({A::clock}),
+       .once = [](S& s) { s.swap(); return false; }},
+  };
+  return table;
+}
+
+template <class Real>
+std::span<const char* const> elastic_solver<Real>::array_names() {
+  static constexpr const char* names[] = {
+      "neighbours", "u^n theta^n", "mu lambda 1/m 1/I", "p", "f", "v", "alpha beta", "g^{n-1}",
+      "boundary", "boundary v^{n-1/2}", "u^{n+1} theta^{n+1}", "cur t"};
+  static_assert(std::size(names) == std::size_t(elastic_array::clock) + 1);
+  return names;
+}
 
 template <class Real>
 boundary_view<Real> elastic_solver<Real>::boundary_data::view() {
@@ -92,17 +123,15 @@ elastic_solver<Real>::elastic_solver(model<Real>& m, double dt, const dt_estimat
       force_pass<Real>(k, nv, mv, sv, pc, p, g, b, e);
     });
   }
-  if (auto* t = dynamic_cast<tbb_executor*>(&ex_)) t->run([&] { graph_ = std::make_unique<graph>(*this); });
+  table_ = std::make_unique<step_table<elastic_solver>>(stages(), *this, m_.stride, opt_.grain);
+  plan_ = ex_.plan(*table_);
 }
 
 template <class Real>
-elastic_solver<Real>::~elastic_solver() {
-  if (graph_)
-    if (auto* t = dynamic_cast<tbb_executor*>(&ex_)) t->run([&] { graph_.reset(); });
-}
+elastic_solver<Real>::~elastic_solver() = default;
 
 template <class Real>
-void elastic_solver<Real>::run_pressure() {
+void elastic_solver<Real>::bond_chunk(std::size_t b, std::size_t e) {
   const auto nv = m_.neighbours();
   const auto mv = m_.material_data();
   const auto sv = m_.state();
@@ -110,15 +139,17 @@ void elastic_solver<Real>::run_pressure() {
   Real* p = m_.p.data();
   const force_view<Real> f = m_.forces();
   const isa k = opt_.kernels;
-  ex_.parallel_for(m_.stride, opt_.grain, [&](std::size_t b, std::size_t e) {
-    bond_pass<Real>(k, nv, mv, sv, pc, p, f, b, e);
-  });
+  bond_pass<Real>(k, nv, mv, sv, pc, p, f, b, e);
+}
+
+template <class Real>
+void elastic_solver<Real>::save_boundaries() {
   const velocity_view<Real> vv = m_.velocities();
   for (boundary_data& bd : boundaries_) boundary_save<Real>(bd.view(), vv);
 }
 
 template <class Real>
-void elastic_solver<Real>::run_force() {
+void elastic_solver<Real>::integrate_chunk(std::size_t b, std::size_t e) {
   const auto nv = m_.neighbours();
   const auto mv = m_.material_data();
   const auto sv = m_.state();
@@ -131,17 +162,20 @@ void elastic_solver<Real>::run_force() {
   const force_view<Real> f = m_.forces();
   const Real* p = m_.p.data();
   const isa k = opt_.kernels;
-  if (m_.damped()) {
-    const damping_view<Real> d = m_.damping();
-    ex_.parallel_for(m_.stride, opt_.grain, [&](std::size_t b, std::size_t e) {
-      pressure_force_integrate_damped_pass<Real>(k, nv, mv, sv, pc, p, f, d, vv, out, sp, b, e);
-    });
-  } else {
-    ex_.parallel_for(m_.stride, opt_.grain, [&](std::size_t b, std::size_t e) {
-      pressure_force_integrate_pass<Real>(k, nv, mv, sv, pc, p, f, vv, out, sp, f, b, e);
-    });
-  }
-  // dashpots and 2E input at t_n (the state's time), on the centred velocity
+  if (m_.damped())
+    pressure_force_integrate_damped_pass<Real>(k, nv, mv, sv, pc, p, f, m_.damping(), vv, out, sp, b, e);
+  else
+    pressure_force_integrate_pass<Real>(k, nv, mv, sv, pc, p, f, vv, out, sp, f, b, e);
+}
+
+// dashpots and 2E input at t_n (the state's time), on the centred velocity
+template <class Real>
+void elastic_solver<Real>::apply_boundaries() {
+  const auto mv = m_.material_data();
+  const auto sv = m_.state();
+  const auto vv = m_.velocities();
+  const auto out = m_.next_state();
+  const step_params<Real> sp{Real(dt_)};
   const Real* alpha = m_.damped() ? m_.damp_alpha.data() : nullptr;
   for (boundary_data& bd : boundaries_) {
     const Real ex = bd.input_x ? Real(bd.input_x->velocity(time_)) : Real(0);
@@ -151,22 +185,15 @@ void elastic_solver<Real>::run_force() {
 }
 
 template <class Real>
+void elastic_solver<Real>::swap() {
+  m_.swap_state();
+  ++steps_;
+  time_ = double(steps_) * dt_;
+}
+
+template <class Real>
 void elastic_solver<Real>::step(std::size_t count) {
-  auto* t = graph_ ? dynamic_cast<tbb_executor*>(&ex_) : nullptr;
-  for (std::size_t s = 0; s < count; ++s) {
-    if (t) {
-      t->run([&] {
-        graph_->pressure.try_put(tbb::flow::continue_msg());
-        graph_->g.wait_for_all();
-      });
-    } else {
-      run_pressure();
-      run_force();
-    }
-    m_.swap_state();
-    ++steps_;
-    time_ = double(steps_) * dt_;
-  }
+  for (std::size_t s = 0; s < count; ++s) plan_->run();
 }
 
 template class elastic_solver<float>;

@@ -9,8 +9,15 @@
 // implements this interface on its own job system (Jolt's JobSystem, Box2D's
 // task callbacks work the same way); serial_executor and tbb_executor are the
 // two adapters shipped here.
+//
+// A solver's step is a table of stages (mpsquake/sim/step_table.hpp); the
+// executor turns it into a plan (executor::plan): by default the stages run
+// in table order, each stage's loops through parallel_for; tbb_executor
+// builds a oneTBB flow graph whose edges are the stages' dependencies. Every
+// plan gives bitwise the same state.
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <type_traits>
 #include <utility>
@@ -31,6 +38,32 @@ class range_fn {
   void (*call_)(void*, std::size_t, std::size_t);
 };
 
+class executor;
+
+/// The stages of one step, as an executor sees them: stage k may start once
+/// every stage j < k with bit j set in after(k) is complete (so table order
+/// is always a valid order, and at most 64 stages).
+class stage_list {
+ public:
+  virtual std::size_t size() const noexcept = 0;
+  virtual std::uint64_t after(std::size_t k) const noexcept = 0;
+  /// Runs stage k to completion, its parallel loops through `ex`.
+  virtual void run(std::size_t k, executor& ex) = 0;
+
+ protected:
+  ~stage_list() = default;
+};
+
+/// A stage_list made ready to run, once per call of run() (one step).
+class stage_plan {
+ public:
+  virtual ~stage_plan() = default;
+  /// Runs every stage; returns when all are done. An exception thrown by a
+  /// stage is rethrown here (the stages that did not start are skipped) and
+  /// the plan stays usable.
+  virtual void run() = 0;
+};
+
 class executor {
  public:
   virtual ~executor() = default;
@@ -41,6 +74,10 @@ class executor {
   /// while it is a multiple of 32, until every worker has 4 chunks: the
   /// chunks stay multiples of 16 (the kernels' padding) when grain is one.
   virtual void parallel_for(std::size_t n, std::size_t grain, range_fn body) = 0;
+  /// A plan for `stages` (which must outlive it). The default runs the
+  /// stages in order on the calling thread, each one's loops through
+  /// parallel_for: a host executor needs nothing more.
+  virtual std::unique_ptr<stage_plan> plan(stage_list& stages);
 };
 
 /// Runs every chunk on the calling thread, in order.
@@ -60,14 +97,11 @@ class tbb_executor final : public executor {
   tbb_executor& operator=(const tbb_executor&) = delete;
   unsigned concurrency() const noexcept override;
   void parallel_for(std::size_t n, std::size_t grain, range_fn body) override;
-  /// Runs f inside this executor's arena (for flow graphs built on it).
-  template <class F>
-  void run(F&& f) {
-    run_impl(range_fn([&](std::size_t, std::size_t) { f(); }));
-  }
+  /// A oneTBB flow graph in this executor's arena: one continue_node per
+  /// stage, an edge for every bit of stage_list::after.
+  std::unique_ptr<stage_plan> plan(stage_list& stages) override;
 
  private:
-  void run_impl(range_fn f);
   struct impl;
   std::unique_ptr<impl> impl_;
 };

@@ -1,20 +1,29 @@
 // mpsquake/sim/failure_solver.hpp: the time stepper of a scene with failure.
 //
-// One step runs these nodes, each a parallel loop over particle blocks
-// through the executor; with a tbb_executor they are a oneTBB flow graph
-// (a chain of continue_nodes), otherwise they run in order
-// (docs/step-graph.md):
+// One step is a table of stages (stages(), mpsquake/sim/step_table.hpp,
+// docs/step-graph.md); the executor makes its plan (executor::plan): with a
+// tbb_executor a oneTBB flow graph whose edges follow from the arrays each
+// stage reads and writes, otherwise the stages in order. By default
+// (failure_solver_options::fused):
 //
-//   [contact list]  only when some particle has moved more than skin/2
-//       |           since the last build: the Verlet list of never-bonded
-//       |           pairs (contacts.hpp)
-//   [pressure]      p_i over the intact bonds (failure_pressure_pass)
-//   [failure+force] break / slip every bond, pair forces of the updated
-//       |           bonds, body force m (g - a_frame(t_n)) (failure_force_pass)
-//   [contacts]      form / drop / slide contacts, add their forces (contact_pass)
-//   [integrate]     leapfrog, with the particle-wise Rayleigh damping when the
-//       |           model is damped (the damped integrate kernel)
-//   [swap]          cur ^= 1, t += dt; counts of the step summed
+//   contact list    only when some particle has moved more than skin/2
+//                   since the last build: the Verlet list of never-bonded
+//                   pairs (contacts.hpp), maybe a re-sort; the body force
+//   fused sweep     per block: p_i over the intact bonds; lagging by the
+//                   neighbour reach, break / slip every bond, pair forces of
+//                   the updated bonds, body force m (g - a_frame(t_n)); form /
+//                   drop / slide contacts, add their forces
+//   sweep strips    the same forces and contacts for the particles near the
+//                   ends of each task's range (after every pressure)
+//   sweep close     the step's flags; the sweep's time split
+//   walls           plane-wall contacts (serial)
+//   integrate       leapfrog, with the particle-wise Rayleigh damping when
+//                   the model is damped (the damped integrate kernel)
+//   swap            cur ^= 1, t += dt
+//   counts          the counts of the step summed (may overlap integrate)
+//
+// With fused = false the sweep's three stages are the passes pressure,
+// failure + force, contacts.
 //
 // Moving frame: a rigid container on a shaking table is modelled in the
 // table's frame: table and walls are fixed particles, and every particle
@@ -34,6 +43,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <span>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -43,6 +53,7 @@
 #include "mpsquake/failure.hpp"
 #include "mpsquake/model.hpp"
 #include "mpsquake/sim/motion.hpp"
+#include "mpsquake/sim/step_table.hpp"
 #include "mpsquake/timestep.hpp"
 
 namespace mpsquake {
@@ -96,7 +107,7 @@ struct failure_stats {
   std::int64_t wall_slipping = 0;   ///< of which sliding along it in the last step
 };
 
-/// Wall time spent in each node of the step so far (s), for the cost report.
+/// Wall time spent in each stage of the step so far (s), for the cost report.
 struct failure_timings {
   double candidates = 0;  ///< Verlet list builds (and the moved-far-enough check)
   double pressure = 0;
@@ -108,9 +119,41 @@ struct failure_timings {
   double total() const { return candidates + pressure + force + contacts + walls + integrate + counts; }
 };
 
+/// The arrays of the step with failure, as the stage table names them
+/// (failure_solver::array_names()).
+enum class failure_array : unsigned {
+  order,       ///< the particles' order: a re-sort permutes every per-particle array
+  state,       ///< u^n, theta^n: buffer cur
+  clock,       ///< buffer index cur, t, the step count (and the frame motion at t)
+  candidates,  ///< the Verlet list
+  body_force,  ///< the body force of the step
+  bonds,       ///< bond state (w, r0, slips) and the neighbour table
+  strength,    ///< cohesion, tan(phi)
+  material,    ///< mu, lambda, 1/m, 1/I, mass
+  p,           ///< pressure
+  f,           ///< force and torque
+  open,        ///< open bond slots (bits)
+  contacts,    ///< contact slots
+  counts,      ///< per particle: slipped, broken; contact counts
+  flags,       ///< the step's flags: some bond broke, contacts on, open slots, contact slots
+  sweep_time,  ///< the fused sweep's clock
+  walls,       ///< plane walls and their contacts
+  stats,       ///< failure_stats
+  v,           ///< velocities
+  damping,     ///< alpha, beta (damped models)
+  g_prev,      ///< the previous restoring force (damped models)
+  next_state,  ///< u^{n+1}, theta^{n+1}: buffer cur^1
+};
+
 template <class Real>
 class failure_solver {
  public:
+  /// The step, stage by stage (docs/step-graph.md): with the fused sweep
+  /// (failure_solver_options::fused) or the three passes; the names of the
+  /// arrays its stages read and write (indexed by failure_array).
+  static std::span<const stage<failure_solver>> stages(bool fused);
+  static std::span<const char* const> array_names();
+
   /// dt is checked against `limit` (std::invalid_argument above it).
   failure_solver(model<Real>& m, double dt, const dt_estimate& limit, executor& ex,
                  failure_solver_options opt = {});
@@ -189,21 +232,24 @@ class failure_solver {
   strength_view<Real> strength() const;
 
  private:
-  // the step's nodes (sim/failure_solver.cpp), in graph order
-  void node_candidates();
-  void node_pressure();
-  void node_force();
-  void node_contacts();
-  void node_walls();
-  void node_integrate();
-  void node_counts();
-  struct step_views;               ///< the views every node reads (sim/failure_solver.cpp)
+  // the stages' bodies (sim/failure_step.cpp)
+  void candidates();
+  void pressure_chunk(std::size_t b, std::size_t e);
+  void force_chunk(std::size_t b, std::size_t e);
+  bool contacts_begin();
+  void contacts_chunk(std::size_t b, std::size_t e);
+  bool sweep_begin();
+  void sweep_chunk(std::size_t b, std::size_t e);
+  void strips_chunk(std::size_t b, std::size_t e);
+  void sweep_close();
+  void integrate_chunk(std::size_t b, std::size_t e);
+  void swap();
+  void count_step();
+  struct step_views;               ///< the views every stage reads (sim/failure_step.cpp)
   /// The force pass over [b, e) and the open slots of the particles whose bonds broke
   void force_range(const step_views& v, std::size_t b, std::size_t e, std::atomic<bool>& broke);
   step_views views_now();
-  struct graph;
-  std::unique_ptr<graph> graph_;  ///< with a tbb_executor, built at the first step
-  body_force_view<Real> body_;    ///< body force of the step (node_candidates)
+  body_force_view<Real> body_;    ///< body force of the step (the contact-list stage)
   void rebuild_candidates_if_needed();
   void resort();
   avector<Real> ux_sort_, uy_sort_;  ///< displacements at the last sort
@@ -243,7 +289,6 @@ class failure_solver {
   /// contacts (ns, summed over the threads)
   std::chrono::steady_clock::time_point sweep_t0_;
   std::atomic<std::int64_t> sweep_ns_[3] = {};
-  void node_force_fused();
   contact_geometry<Real> contact_geom() const;
   bool any_open_ = false;         ///< some particle has an open slot
   bool ccounts_written_ = false;  ///< the contact pass has run since ccounts_ was zeroed
@@ -254,6 +299,8 @@ class failure_solver {
   contact_candidates cand_;
   avector<Real> ux_build_, uy_build_;
   bool have_build_ = false;
+  std::unique_ptr<step_table<failure_solver>> table_;
+  std::unique_ptr<stage_plan> plan_;  ///< made from table_ by ex_ (destroyed first)
 };
 
 }  // namespace mpsquake

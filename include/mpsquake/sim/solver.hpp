@@ -1,31 +1,37 @@
 // mpsquake/sim/solver.hpp: the time stepper of the simulation layer.
 //
-// One step is a fixed task graph, built once per solver (docs/step-graph.md):
+// One step is a table of stages (stages(), mpsquake/sim/step_table.hpp,
+// docs/step-graph.md):
 //
-//   [bond]      reads u^n, theta^n (state buffer cur); writes p and the
-//       |       elastic pair force and torque into f (m.fx, fy, tq);
-//       |       then saves v^{n-1/2} of the boundary particles (if any)
-//   [pressure force + integrate]  reads u^n, p, f, v^{n-1/2}; completes f^n
-//       |       in place, writes v^{n+1/2}, u^{n+1}, theta^{n+1} (buffer cur^1);
-//       |       the damped kernel when the model is damped (m.damped());
-//       |       then the boundary dashpots and 2E input (boundary particles only)
-//   [swap]      cur ^= 1, t += dt
+//   bond                    reads u^n, theta^n; writes p and the elastic pair
+//                           force and torque into f (m.fx, fy, tq)
+//   boundary: save          v^{n-1/2} of the boundary particles (if any)
+//   pressure force + integrate
+//                           completes f^n in place, writes v^{n+1/2},
+//                           u^{n+1}, theta^{n+1} (buffer cur^1); the damped
+//                           kernel when the model is damped (m.damped())
+//   boundary: dashpots      the dashpots and 2E input (boundary particles)
+//   swap                    cur ^= 1, t += dt
 //
 // A scene without damping or boundaries runs exactly the elastic kernels.
-// Each node is a parallel loop over particle blocks of `grain` particles.
-// With a tbb_executor the nodes are oneTBB flow-graph continue_nodes; with
-// any other executor (a host solver's) the same nodes run in order, each
-// through executor::parallel_for. Both give bitwise the same state.
+// The chunked stages are parallel loops over particle blocks of `grain`
+// particles. The executor makes the plan (executor::plan): with a
+// tbb_executor a oneTBB flow graph whose edges follow from the arrays each
+// stage reads and writes; with any other executor (a host solver's) the
+// stages run in order, each through executor::parallel_for. Both give
+// bitwise the same state.
 #pragma once
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "mpsquake/executor.hpp"
 #include "mpsquake/kernels.hpp"
 #include "mpsquake/model.hpp"
 #include "mpsquake/sim/motion.hpp"
+#include "mpsquake/sim/step_table.hpp"
 #include "mpsquake/timestep.hpp"
 
 namespace mpsquake {
@@ -49,9 +55,31 @@ struct viscous_boundary {
   std::vector<double> fx, fy;
 };
 
+/// The arrays of the elastic step, as the stage table names them
+/// (elastic_solver::array_names()).
+enum class elastic_array : unsigned {
+  neighbours,  ///< the neighbour table and its lattice constants
+  state,       ///< u^n, theta^n (and sin/cos(theta/4)): buffer cur
+  material,    ///< mu, lambda, 1/m, 1/I
+  p,           ///< pressure
+  f,           ///< force and torque (fx, fy, tq)
+  v,           ///< velocities (vx, vy, omega)
+  damping,     ///< alpha, beta per particle (damped models)
+  g_prev,      ///< the previous restoring force (damped models)
+  boundary,    ///< boundary particles, rates, static forces
+  boundary_v,  ///< v^{n-1/2} of the boundary particles
+  next_state,  ///< u^{n+1}, theta^{n+1}: buffer cur^1
+  clock,       ///< the buffer index cur, t and the step count
+};
+
 template <class Real>
 class elastic_solver {
  public:
+  /// The step, stage by stage (docs/step-graph.md), and the names of the
+  /// arrays its stages read and write (indexed by elastic_array).
+  static std::span<const stage<elastic_solver>> stages();
+  static std::span<const char* const> array_names();
+
   /// Checks dt against `limit` (see estimate_stable_dt) and refuses a step
   /// above it with std::invalid_argument. A damped model (m.damped()) starts
   /// its stiffness-proportional term from the restoring force of the current
@@ -69,9 +97,12 @@ class elastic_solver {
   model<Real>& body() noexcept { return m_; }
 
  private:
-  void run_pressure();
-  void run_force();
-  struct graph;
+  // the stages' bodies
+  void bond_chunk(std::size_t b, std::size_t e);
+  void save_boundaries();
+  void integrate_chunk(std::size_t b, std::size_t e);
+  void apply_boundaries();
+  void swap();
   struct boundary_data {
     avector<std::int32_t> index;
     avector<Real> rate_x, rate_y, fx, fy, vx_old, vy_old;
@@ -85,7 +116,8 @@ class elastic_solver {
   double dt_;
   double time_ = 0;
   std::size_t steps_ = 0;
-  std::unique_ptr<graph> graph_;
+  std::unique_ptr<step_table<elastic_solver>> table_;
+  std::unique_ptr<stage_plan> plan_;  ///< made from table_ by ex_ (destroyed first)
 };
 
 }  // namespace mpsquake
