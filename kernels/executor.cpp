@@ -123,9 +123,32 @@ class flow_graph_plan final : public stage_plan {
   std::vector<std::unique_ptr<node>> nodes_;
   std::vector<node*> roots_;
 };
+
+
+// A chain (every stage waits for the one before, and only for it) has nothing
+// to run side by side: its stages run in order inside one entry into the
+// arena, without the graph's tasks.
+class arena_chain_plan final : public stage_plan {
+ public:
+  arena_chain_plan(tbb::task_arena& arena, executor& ex, stage_list& s) : arena_(arena), ex_(ex), s_(s) {}
+  void run() override {
+    arena_.execute([&] {
+      for (std::size_t k = 0; k < s_.size(); ++k) s_.run(k, ex_);
+    });
+  }
+
+ private:
+  tbb::task_arena& arena_;
+  executor& ex_;
+  stage_list& s_;
+};
 }  // namespace
 
 std::unique_ptr<stage_plan> tbb_executor::plan(stage_list& stages) {
+  bool chain = true;
+  for (std::size_t k = 1; k < stages.size(); ++k)
+    chain = chain && stages.after(k) == std::uint64_t(1) << (k - 1);
+  if (chain) return std::make_unique<arena_chain_plan>(impl_->arena, *this, stages);
   return std::make_unique<flow_graph_plan>(impl_->arena, *this, stages);
 }
 

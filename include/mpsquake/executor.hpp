@@ -98,7 +98,8 @@ class tbb_executor final : public executor {
   unsigned concurrency() const noexcept override;
   void parallel_for(std::size_t n, std::size_t grain, range_fn body) override;
   /// A oneTBB flow graph in this executor's arena: one continue_node per
-  /// stage, an edge for every bit of stage_list::after.
+  /// stage, an edge for every bit of stage_list::after. A chain (each stage
+  /// after the one before only) runs in order in the arena, without a graph.
   std::unique_ptr<stage_plan> plan(stage_list& stages) override;
 
  private:
