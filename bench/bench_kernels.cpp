@@ -415,10 +415,11 @@ void BM_SceneStep(benchmark::State& st, bool boundary, bool damping, unsigned th
   st.SetLabel(std::string(isa_name(best_isa())));
 }
 
-// Diagnostic: the same solver step without the oneTBB flow graph. This
-// forwarding executor keeps the default executor::plan, so the solver's
-// stages run in table order, each through executor::parallel_for on the same
-// tbb_executor.
+// Diagnostic: the same solver step through the default executor::plan. This
+// forwarding executor does not override plan, so the solver's stages run in
+// table order, each through executor::parallel_for on the same tbb_executor
+// (each loop entering the arena on its own), where tbb_executor's own plan
+// runs this chain of stages inside one entry into its arena.
 class forwarding_executor final : public executor {
  public:
   explicit forwarding_executor(executor& e) : e_(e) {}

@@ -5,9 +5,12 @@
 // and writes. On a difference the test prints the table the code gives.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <atomic>
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -139,4 +142,64 @@ TEST_CASE("print the step tables", "[.print]") {
             << markdown(describe(F::stages(true), F::array_names()))
             << "<!-- /stages -->\n\n<!-- stages:failure-passes -->\n"
             << markdown(describe(F::stages(false), F::array_names())) << "<!-- /stages -->\n";
+}
+
+namespace {
+// A toy step: two independent writers, a chunked stage reading both, a reader.
+struct toy {
+  std::atomic<int> clock{0};
+  int at[4] = {};
+  bool fail = false;
+  std::vector<int> data = std::vector<int>(5000, 0);
+};
+enum class toy_array : unsigned { a, b, c };
+std::span<const stage<toy>> toy_stages() {
+  using A = toy_array;
+  static constexpr stage<toy> table[] = {
+      {.name = "write a", .writes = arrays({A::a}), .once = [](toy& t) { t.at[0] = ++t.clock; return false; }},
+      {.name = "write b",
+       .writes = arrays({A::b}),
+       .once = [](toy& t) {
+         t.at[1] = ++t.clock;
+         if (t.fail) throw std::runtime_error("stage b failed");
+         return false;
+       }},
+      {.name = "read a and b, write c",
+       .reads = arrays({A::a, A::b}),
+       .writes = arrays({A::c}),
+       .once = [](toy& t) { t.at[2] = ++t.clock; return true; },
+       .chunk = [](toy& t, std::size_t b, std::size_t e) {
+         for (std::size_t i = b; i < e; ++i) ++t.data[i];
+       }},
+      {.name = "read c", .reads = arrays({A::c}), .once = [](toy& t) { t.at[3] = ++t.clock; return false; }},
+  };
+  return table;
+}
+}  // namespace
+
+TEST_CASE("a plan runs the stages after their dependencies, on any executor, and survives a throw",
+          "[step_table]") {
+  const auto deps = stage_dependencies(toy_stages());
+  CHECK(deps == std::vector<std::uint64_t>{0, 0, 3, 4});
+  serial_executor se;
+  tbb_executor t2(2);
+  for (executor* ex : {static_cast<executor*>(&se), static_cast<executor*>(&t2)}) {
+    toy t;
+    step_table<toy> table(toy_stages(), t, t.data.size(), 64);
+    const auto plan = ex->plan(table);
+    for (int step = 1; step <= 3; ++step) {
+      plan->run();
+      CHECK(t.at[2] > t.at[0]);
+      CHECK(t.at[2] > t.at[1]);
+      CHECK(t.at[3] > t.at[2]);
+      CHECK(std::count(t.data.begin(), t.data.end(), step) == long(t.data.size()));
+    }
+    t.fail = true;
+    CHECK_THROWS_AS(plan->run(), std::runtime_error);
+    t.fail = false;
+    const int before = t.data[0];
+    plan->run();  // usable again
+    CHECK(t.data[0] == before + 1);
+    CHECK(t.at[3] > t.at[2]);
+  }
 }
