@@ -18,6 +18,7 @@
 // particles have inv_m = inv_i = 0 and never move.
 #pragma once
 #include <cstddef>
+#include <type_traits>
 
 #include "kernel_table.hpp"
 #include "pair_terms.hpp"
@@ -55,9 +56,15 @@ struct elastic_body {
   };
 
   // neighbour data of a slot: one contiguous load when the run table says the
-  // lanes' neighbours are consecutive, else a gather (the same values)
+  // lanes' neighbours are consecutive (Run, b.j0 >= 0), else a gather (the
+  // same values). The kernels test b.j0 once per slot and run the slot's body
+  // for one case or the other, so that a run is all contiguous loads.
+  template <bool Run>
   MPSQUAKE_ALWAYS_INLINE static B fetch(const Real* a, const kin& b) {
-    return b.j0 >= 0 ? P::load_run(a + b.j0) : P::gather(a, b.j);
+    if constexpr (Run)
+      return P::load_run(a + b.j0);
+    else
+      return P::gather(a, b.j);
   }
 
   MPSQUAKE_ALWAYS_INLINE static own load_own(const state_view<Real>& s, std::size_t i) {
@@ -96,32 +103,40 @@ struct elastic_body {
   // Weight w = max(re/|r0| - 1, 0) (Eq. 10), so general padding slots (just
   // outside re) weigh 0; also 0 for a missing neighbour of the lattice layout
   // (a slot pointing at its own particle; a contiguous run never does).
-  template <bool Lattice>
+  template <bool Lattice, bool Run>
   MPSQUAKE_ALWAYS_INLINE static B weight(const kin& b, const B& re, const B& inv_r0, const S& self) {
     B w = P::max(re * inv_r0 - P::set1(Real(1)), P::set1(Real(0)));
-    if constexpr (Lattice) {
-      if (b.j0 < 0) w = P::zero_where_self(w, b.j, self);
-    }
+    if constexpr (Lattice && !Run) w = P::zero_where_self(w, b.j, self);
     return w;
   }
 
-  template <bool Lattice>
-  MPSQUAKE_ALWAYS_INLINE static kin kinematics(const neighbour_view<Real>& nv, const state_view<Real>& s,
-                                               const own& o, const B& re, int k, std::size_t i,
-                                               const S& self) {
-    kin b;
-    locate(nv, k, i, b);
-    const B dux = fetch(s.ux, b) - o.ux;
-    const B duy = fetch(s.uy, b) - o.uy;
-    const bond_rotation<B> q = rotation_of(o.qs, o.qc, fetch(s.qs, b), fetch(s.qc, b));
+  // the kinematics of slot k, b located (locate) with b.j0 >= 0 iff Run
+  template <bool Lattice, bool Run>
+  MPSQUAKE_ALWAYS_INLINE static void kinematics(const neighbour_view<Real>& nv, const state_view<Real>& s,
+                                                const own& o, const B& re, int k, std::size_t i,
+                                                const S& self, kin& b) {
+    const B dux = fetch<Run>(s.ux, b) - o.ux;
+    const B duy = fetch<Run>(s.uy, b) - o.uy;
+    const bond_rotation<B> q = rotation_of(o.qs, o.qc, fetch<Run>(s.qs, b), fetch<Run>(s.qc, b));
     B r0x, r0y;
     reference<Lattice>(nv, k, i, r0x, r0y, b.inv_r0);
     b.rx = r0x + dux;
     b.ry = r0y + duy;
     strain_of(dux, duy, r0x, r0y, q, b.ex, b.ey);
     b.rr = b.rx * b.rx + b.ry * b.ry;
-    b.w = weight<Lattice>(b, re, b.inv_r0, self);
-    return b;
+    b.w = weight<Lattice, Run>(b, re, b.inv_r0, self);
+  }
+
+  // Runs body<Run>() for slot k of the batch at i, located: once for a
+  // contiguous run, once for a gather.
+  template <class Body>
+  MPSQUAKE_ALWAYS_INLINE static void for_slot(const neighbour_view<Real>& nv, int k, std::size_t i,
+                                              kin& b, Body&& body) {
+    locate(nv, k, i, b);
+    if (b.j0 >= 0)
+      body(std::true_type{});
+    else
+      body(std::false_type{});
   }
 
   // p_i (Eq. 13) from c_ij (Eq. 5); 0 - x as xsimd negates
@@ -137,9 +152,12 @@ struct elastic_body {
       const S self = P::self(i, lanes);  // lattice layout: own index per lane
       B acc = P::set1(Real(0));
       for (int k = 0; k < nv.slots; ++k) {
-        const kin b = kinematics<L>(nv, s, o, re, k, i, self);
-        const B c = (b.ex * b.rx + b.ey * b.ry) / P::sqrt(b.rr);
-        acc = acc + (b.w * c) * b.inv_r0;
+        kin b;
+        for_slot(nv, k, i, b, [&](auto run) {
+          kinematics<L, decltype(run)::value>(nv, s, o, re, k, i, self, b);
+          const B c = (b.ex * b.rx + b.ey * b.ry) / P::sqrt(b.rr);
+          acc = acc + (b.w * c) * b.inv_r0;
+        });
       }
       P::store(p + i, (P::set1(Real(0)) - P::load(mv.lam + i) * kp) * acc);
     }
@@ -165,12 +183,16 @@ struct elastic_body {
     fy = P::set1(Real(0));
     tq = P::set1(Real(0));
     for (int k = 0; k < nv.slots; ++k) {
-      const kin b = kinematics<L>(nv, s, o, re, k, i, self);
-      const B kn = ((kh * (mui + fetch(mv.mu, b))) * b.w) * (b.inv_r0 * b.inv_r0);
-      const B kp = ((kpf * b.w) * (pi + fetch(p, b))) / b.rr;
-      fx = fx + (kn * b.ex - kp * b.rx);
-      fy = fy + (kn * b.ey - kp * b.ry);
-      tq = tq + kn * (b.rx * b.ey - b.ry * b.ex);
+      kin b;
+      for_slot(nv, k, i, b, [&](auto run) {
+        constexpr bool R = decltype(run)::value;
+        kinematics<L, R>(nv, s, o, re, k, i, self, b);
+        const B kn = ((kh * (mui + fetch<R>(mv.mu, b))) * b.w) * (b.inv_r0 * b.inv_r0);
+        const B kp = ((kpf * b.w) * (pi + fetch<R>(p, b))) / b.rr;
+        fx = fx + (kn * b.ex - kp * b.rx);
+        fy = fy + (kn * b.ey - kp * b.ry);
+        tq = tq + kn * (b.rx * b.ey - b.ry * b.ex);
+      });
     }
     tq = half * tq;
   }
@@ -292,13 +314,17 @@ struct elastic_body {
       const B mui = P::load(mv.mu + i);
       B acc = P::set1(Real(0)), fx = P::set1(Real(0)), fy = P::set1(Real(0)), tq = P::set1(Real(0));
       for (int k = 0; k < nv.slots; ++k) {
-        const kin b = kinematics<L>(nv, s, o, re, k, i, self);
-        const B c = (b.ex * b.rx + b.ey * b.ry) / P::sqrt(b.rr);
-        acc = acc + (b.w * c) * b.inv_r0;
-        const B kn = ((kh * (mui + fetch(mv.mu, b))) * b.w) * (b.inv_r0 * b.inv_r0);
-        fx = fx + kn * b.ex;
-        fy = fy + kn * b.ey;
-        tq = tq + kn * (b.rx * b.ey - b.ry * b.ex);
+        kin b;
+        for_slot(nv, k, i, b, [&](auto run) {
+          constexpr bool R = decltype(run)::value;
+          kinematics<L, R>(nv, s, o, re, k, i, self, b);
+          const B c = (b.ex * b.rx + b.ey * b.ry) / P::sqrt(b.rr);
+          acc = acc + (b.w * c) * b.inv_r0;
+          const B kn = ((kh * (mui + fetch<R>(mv.mu, b))) * b.w) * (b.inv_r0 * b.inv_r0);
+          fx = fx + kn * b.ex;
+          fy = fy + kn * b.ey;
+          tq = tq + kn * (b.rx * b.ey - b.ry * b.ex);
+        });
       }
       tq = half * tq;
       P::store(p + i, (P::set1(Real(0)) - P::load(mv.lam + i) * kp) * acc);
@@ -328,16 +354,18 @@ struct elastic_body {
       const B tq = P::load(f.tq + i);
       for (int k = 0; k < nv.slots; ++k) {
         kin b;  // only j, j0 are used here
-        locate(nv, k, i, b);
-        B r0x, r0y, inv_r0;
-        reference<L>(nv, k, i, r0x, r0y, inv_r0);
-        const B rx = r0x + (fetch(s.ux, b) - uxi);
-        const B ry = r0y + (fetch(s.uy, b) - uyi);
-        const B rr = rx * rx + ry * ry;
-        const B w = weight<L>(b, re, inv_r0, self);
-        const B kp = ((kpf * w) * (pi + fetch(p, b))) / rr;
-        fx = fx - kp * rx;
-        fy = fy - kp * ry;
+        for_slot(nv, k, i, b, [&](auto run) {
+          constexpr bool R = decltype(run)::value;
+          B r0x, r0y, inv_r0;
+          reference<L>(nv, k, i, r0x, r0y, inv_r0);
+          const B rx = r0x + (fetch<R>(s.ux, b) - uxi);
+          const B ry = r0y + (fetch<R>(s.uy, b) - uyi);
+          const B rr = rx * rx + ry * ry;
+          const B w = weight<L, R>(b, re, inv_r0, self);
+          const B kp = ((kpf * w) * (pi + fetch<R>(p, b))) / rr;
+          fx = fx - kp * rx;
+          fy = fy - kp * ry;
+        });
       }
       if (store.fx) {
         P::store(store.fx + i, fx);
