@@ -3,3 +3,5 @@
 add_executable(mpsquake_surface_wave surface_wave.cpp)
 mpsquake_target_defaults(mpsquake_surface_wave)
 target_link_libraries(mpsquake_surface_wave PRIVATE mpsquake_sim)
+target_compile_definitions(mpsquake_surface_wave PRIVATE
+  MPSQUAKE_RESULTS_DIR="${PROJECT_SOURCE_DIR}/bench/results")

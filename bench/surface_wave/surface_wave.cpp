@@ -3,7 +3,8 @@
 // (angle 0) and on a 45-degree staircase cut of the lattice (angle 45, the
 // slope face of the wave-slope case).
 //
-//   mpsquake_surface_wave --D 2 --angle 45 [--re 2.1] [--threads 2] --out FILE.csv
+//   mpsquake_surface_wave [--D 2] [--angle 0|45] [--re 2.1] [--threads 2] [--out FILE.csv]
+//   (default out: bench/results/surface_wave_D<D>_a<angle>.csv, a run output git ignores)
 //
 // The body is a half-space block of soft ground (the wave-slope case's
 // soft layer: 720 MPa, nu = 0.40, 20 kN/m3), 900 m along the surface and
@@ -33,6 +34,10 @@
 
 using namespace mpsquake;
 
+#ifndef MPSQUAKE_RESULTS_DIR
+#define MPSQUAKE_RESULTS_DIR "bench/results"
+#endif
+
 int main(int argc, char** argv) {
   double D = 2, angle = 0, re = 2.1, duration = 0.9;
   unsigned threads = 2;
@@ -50,14 +55,15 @@ int main(int argc, char** argv) {
     else if (s == "--duration") duration = std::stod(next());
     else if (s == "--out") out = next();
     else {
-      std::fprintf(stderr, "usage: %s --D D --angle 0|45 [--re 2.1] [--threads N] [--duration s] --out FILE.csv\n",
+      std::fprintf(stderr, "usage: %s --D D --angle 0|45 [--re 2.1] [--threads N] [--duration s] [--out FILE.csv]\n",
                    argv[0]);
       return 2;
     }
   }
-  if (out.empty()) {
-    std::fprintf(stderr, "--out FILE.csv is required\n");
-    return 2;
+  if (out.empty()) {  // by default beside the records, as a run output (not committed)
+    char name[96];
+    std::snprintf(name, sizeof name, "/surface_wave_D%g_a%g.csv", D, angle);
+    out = std::string(MPSQUAKE_RESULTS_DIR) + name;
   }
   const double al = angle * std::numbers::pi / 180;
   const point2 O{600, 261};
