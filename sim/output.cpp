@@ -48,106 +48,16 @@
 #include <system_error>
 #include <utility>
 
+#include "hdf5_glue.hpp"
+#include "xdmf.hpp"
+
 namespace mpsquake {
 
 namespace {
 
 namespace fs = std::filesystem;
 
-// ---------------------------------------------------------------- HDF5 glue
-
-// Silences HDF5's automatic error-stack printing for the lifetime of the
-// object and restores whatever was installed before (the process may use
-// HDF5 elsewhere).
-class hdf5_quiet {
- public:
-  hdf5_quiet() {
-    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~hdf5_quiet() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
-  hdf5_quiet(const hdf5_quiet&) = delete;
-  hdf5_quiet& operator=(const hdf5_quiet&) = delete;
-
- private:
-  H5E_auto2_t func_ = nullptr;
-  void* data_ = nullptr;
-};
-
-// The innermost description on HDF5's error stack (the most specific one,
-// e.g. "unable to open file: name = '...', errno = 21, error message = 'Is a
-// directory', ..."), then clears the stack.
-std::string hdf5_reason() {
-  std::string innermost;
-  auto walk = [](unsigned, const H5E_error2_t* e, void* out) -> herr_t {
-    if (e->desc != nullptr && e->desc[0] != '\0') *static_cast<std::string*>(out) = e->desc;
-    return 0;
-  };
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, walk, &innermost);
-  H5Eclear2(H5E_DEFAULT);
-  return innermost;
-}
-
-[[noreturn]] void fail_h5(const fs::path& file, const std::string& what) {
-  const std::string reason = hdf5_reason();
-  throw std::runtime_error(file.string() + ": " + what +
-                           (reason.empty() ? std::string() : " (HDF5: " + reason + ")"));
-}
-
-// An HDF5 identifier with its close function.
-class h5_id {
- public:
-  using closer = herr_t (*)(hid_t);
-  h5_id() = default;
-  h5_id(hid_t id, closer c) noexcept : id_(id), close_(c) {}
-  h5_id(h5_id&& o) noexcept : id_(std::exchange(o.id_, H5I_INVALID_HID)), close_(o.close_) {}
-  h5_id& operator=(h5_id&& o) noexcept {
-    if (this != &o) {
-      reset();
-      id_ = std::exchange(o.id_, H5I_INVALID_HID);
-      close_ = o.close_;
-    }
-    return *this;
-  }
-  ~h5_id() { reset(); }
-  hid_t get() const noexcept { return id_; }
-  explicit operator bool() const noexcept { return id_ >= 0; }
-  /// Closes; returns the close status (negative on failure).
-  herr_t reset() noexcept {
-    herr_t st = 0;
-    if (id_ >= 0) st = close_(id_);
-    id_ = H5I_INVALID_HID;
-    return st;
-  }
-
- private:
-  hid_t id_ = H5I_INVALID_HID;
-  closer close_ = nullptr;
-};
-
-h5_id checked(hid_t id, h5_id::closer c, const fs::path& file, const std::string& what) {
-  if (id < 0) fail_h5(file, what);
-  return h5_id(id, c);
-}
-
-void checked(herr_t st, const fs::path& file, const std::string& what) {
-  if (st < 0) fail_h5(file, what);
-}
-
-using dims = std::vector<hsize_t>;
-
-h5_id make_space(const dims& cur, const dims& max, const fs::path& file) {
-  return checked(H5Screate_simple(int(cur.size()), cur.data(), max.empty() ? nullptr : max.data()),
-                 H5Sclose, file, "cannot create a dataspace");
-}
-
-// A variable-length UTF-8 string type (h5py reads it back as str).
-h5_id vlen_string_type(const fs::path& file) {
-  h5_id t = checked(H5Tcopy(H5T_C_S1), H5Tclose, file, "cannot create a string type");
-  checked(H5Tset_size(t.get(), H5T_VARIABLE), file, "cannot create a string type");
-  checked(H5Tset_cset(t.get(), H5T_CSET_UTF8), file, "cannot create a string type");
-  return t;
-}
+using namespace h5glue;
 
 // ------------------------------------------------------------------ helpers
 
@@ -191,11 +101,6 @@ std::span<const double> field(const snapshot_fields& f, std::size_t k) {
   return all[k];
 }
 
-std::string snapshot_name(std::size_t k) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%06zu", k);
-  return buf;
-}
 
 }  // namespace
 
@@ -466,44 +371,7 @@ struct result_writer::impl {
   // ------------------------------------------------------------- XDMF
 
   void write_xmf() {
-    const std::string h5 = h5_path.filename().string();
-    const std::string nn = std::to_string(n);
-    auto item = [&](const std::string& dims_text, const char* number_type, int precision,
-                    const std::string& path) {
-      return "<DataItem Dimensions=\"" + dims_text + "\" NumberType=\"" + number_type +
-             "\" Precision=\"" + std::to_string(precision) + "\" Format=\"HDF\">" + h5 + ":" + path +
-             "</DataItem>";
-    };
-    auto attribute = [&](const char* name, const std::string& data) {
-      return std::string("      <Attribute Name=\"") + name +
-             "\" AttributeType=\"Scalar\" Center=\"Node\">\n        " + data + "\n      </Attribute>\n";
-    };
-    std::string x =
-        "<?xml version=\"1.0\" ?>\n"
-        "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
-        "<!-- mpsquake: the particle snapshots of " + h5 + " (docs/result-files.md) -->\n"
-        "<Xdmf Version=\"2.0\">\n"
-        "  <Domain>\n"
-        "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-    for (std::size_t k = 0; k < snapshot_times.size(); ++k) {
-      const std::string g = "/snapshots/" + snapshot_name(k);
-      char t[40];
-      std::snprintf(t, sizeof t, "%.17g", snapshot_times[k]);
-      x += "    <Grid Name=\"" + snapshot_name(k) + "\" GridType=\"Uniform\">\n";
-      x += std::string("      <Time Value=\"") + t + "\"/>\n";
-      x += "      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + nn +
-           "\" NodesPerElement=\"1\">\n        " + item(nn, "Int", 4, "/particles/vertex") +
-           "\n      </Topology>\n";
-      x += "      <Geometry GeometryType=\"XYZ\">\n        " +
-           item(nn + " 3", "Float", 4, g + "/xyz") + "\n      </Geometry>\n";
-      for (const char* f : field_names) x += attribute(f, item(nn, "Float", 4, g + "/" + f));
-      x += attribute("id", item(nn, "Int", 4, "/particles/id"));
-      x += attribute("material", item(nn, "Int", 4, "/particles/material"));
-      x += attribute("x0", item(nn, "Float", 8, "/particles/x0"));
-      x += attribute("y0", item(nn, "Float", 8, "/particles/y0"));
-      x += "    </Grid>\n";
-    }
-    x += "    </Grid>\n  </Domain>\n</Xdmf>\n";
+    const std::string x = xdmf_text(h5_path.filename().string(), n, snapshot_times, field_names);
 
     std::FILE* f = std::fopen(xmf_tmp_path.c_str(), "w");
     if (f == nullptr)
