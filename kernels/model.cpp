@@ -292,10 +292,10 @@ void model<Real>::row_sort() {
 // ------------------------------------------------------------- building
 
 namespace {
-template <class Real>
-model<Real> build_impl(std::span<const point2> pts, std::span<const int> mi,
-                       std::vector<material> mats, double D, double q, double px, double py,
-                       double cell_over_D, bool want_lattice, particle_order order) {
+namespace {
+// The checks of build_impl's arguments (bad(): which field, what was expected).
+void check_build(std::span<const point2> pts, std::span<const int> mi,
+                 const std::vector<material>& mats, double D, double q, double px, double py) {
   if (!(D > 0)) bad("lattice.D", "expected a spacing > 0 m");
   if (!(q > 1 && q < 8)) bad("lattice.re", "expected 1 < re/D < 8");
   if (pts.size() != mi.size()) bad("points", "one material index per point expected");
@@ -311,17 +311,18 @@ model<Real> build_impl(std::span<const point2> pts, std::span<const int> mi,
   const double re = q * D;
   if ((px > 0 && px < 3 * re) || (py > 0 && py < 3 * re))
     bad("period", "a periodic length must be at least 3 re");
+}
 
-  model<Real> m;
-  m.n = pts.size();
-  m.stride = pad_count(m.n);
-  m.D = D;
-  m.re = re;
-  m.n0 = lattice_n0(q);
-  m.materials = std::move(mats);
-  const std::size_t S = m.stride;
+struct nb {
+  std::int32_t j;
+  double dx, dy;
+};
 
-  // cell grid of size >= re; periodic directions get a whole number of cells
+// Neighbours within re of every point (minimum image in periodic
+// directions), each list sorted by index: a cell grid of cells >= re,
+// periodic directions with a whole number of cells.
+std::vector<std::vector<nb>> neighbour_lists(std::span<const point2> pts, double re, double px,
+                                             double py) {
   double xmin = pts[0].x, xmax = pts[0].x, ymin = pts[0].y, ymax = pts[0].y;
   for (auto p : pts) {
     xmin = std::min(xmin, p.x);
@@ -347,10 +348,6 @@ model<Real> build_impl(std::span<const point2> pts, std::span<const int> mi,
     cell_of(pts[i], ix, iy);
     cells[std::size_t(iy * ncx + ix)].push_back(std::int32_t(i));
   }
-  struct nb {
-    std::int32_t j;
-    double dx, dy;
-  };
   std::vector<std::vector<nb>> adj(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) {
     long ix, iy;
@@ -375,42 +372,75 @@ model<Real> build_impl(std::span<const point2> pts, std::span<const int> mi,
                              [](const nb& a, const nb& b) { return a.j == b.j; }),
                  adj[i].end());
   }
+  return adj;
+}
+
+struct dir_t {
+  int a, b;
+};
+
+// The lattice directions within re (q = re/D), sorted by angle, then length.
+std::vector<dir_t> lattice_directions(double q, double D, double re) {
+  std::vector<dir_t> dirs;
+  const int r = int(std::ceil(q)) + 1;
+  for (int a = -r; a <= r; ++a)
+    for (int b = -r; b <= r; ++b) {
+      const double d = std::hypot(double(a), double(b));
+      if (d > 0 && d * D < re) dirs.push_back({a, b});
+    }
+  std::sort(dirs.begin(), dirs.end(), [](const dir_t& u, const dir_t& v) {
+    const double au = std::atan2(double(u.b), double(u.a)), av = std::atan2(double(v.b), double(v.a));
+    if (au != av) return au < av;
+    return u.a * u.a + u.b * u.b < v.a * v.a + v.b * v.b;
+  });
+  return dirs;
+}
+
+// slot_of[i][e]: the lattice direction of bond e of point i; false (and
+// slot_of incomplete) if some bond is not a lattice vector.
+bool lattice_slots(const std::vector<std::vector<nb>>& adj, const std::vector<dir_t>& dirs, double D,
+                   std::vector<std::vector<int>>& slot_of) {
+  slot_of.assign(adj.size(), {});
+  for (std::size_t i = 0; i < adj.size(); ++i) {
+    slot_of[i].assign(adj[i].size(), -1);
+    for (std::size_t e = 0; e < adj[i].size(); ++e) {
+      const double fa = adj[i][e].dx / D, fb = adj[i][e].dy / D;
+      const long a = std::lround(fa), b = std::lround(fb);
+      if (std::abs(fa - double(a)) > 1e-9 || std::abs(fb - double(b)) > 1e-9) return false;
+      for (std::size_t k = 0; k < dirs.size(); ++k)
+        if (dirs[k].a == a && dirs[k].b == b) slot_of[i][e] = int(k);
+      if (slot_of[i][e] < 0) return false;
+    }
+  }
+  return true;
+}
+}  // namespace
+
+template <class Real>
+model<Real> build_impl(std::span<const point2> pts, std::span<const int> mi,
+                       std::vector<material> mats, double D, double q, double px, double py,
+                       double cell_over_D, bool want_lattice, particle_order order) {
+  check_build(pts, mi, mats, D, q, px, py);
+  const double re = q * D;
+  model<Real> m;
+  m.n = pts.size();
+  m.stride = pad_count(m.n);
+  m.D = D;
+  m.re = re;
+  m.n0 = lattice_n0(q);
+  m.materials = std::move(mats);
+  const std::size_t S = m.stride;
+
+  const std::vector<std::vector<nb>> adj = neighbour_lists(pts, re, px, py);
   std::size_t maxdeg = 0;
   for (auto& a : adj) maxdeg = std::max(maxdeg, a.size());
   m.slots = int(maxdeg);
 
-  // Lattice layout: slot k <-> lattice direction k (sorted by angle, then
-  // length), if every bond is a lattice vector.
-  struct dir_t {
-    int a, b;
-  };
-  std::vector<dir_t> dirs;
-  {
-    const int r = int(std::ceil(q)) + 1;
-    for (int a = -r; a <= r; ++a)
-      for (int b = -r; b <= r; ++b) {
-        const double d = std::hypot(double(a), double(b));
-        if (d > 0 && d * D < re) dirs.push_back({a, b});
-      }
-    std::sort(dirs.begin(), dirs.end(), [](const dir_t& u, const dir_t& v) {
-      const double au = std::atan2(double(u.b), double(u.a)), av = std::atan2(double(v.b), double(v.a));
-      if (au != av) return au < av;
-      return u.a * u.a + u.b * u.b < v.a * v.a + v.b * v.b;
-    });
-  }
-  std::vector<std::vector<int>> slot_of(want_lattice ? pts.size() : 0);
-  bool lattice = want_lattice;
-  for (std::size_t i = 0; lattice && i < pts.size(); ++i) {
-    slot_of[i].assign(adj[i].size(), -1);
-    for (std::size_t e = 0; e < adj[i].size() && lattice; ++e) {
-      const double fa = adj[i][e].dx / D, fb = adj[i][e].dy / D;
-      const long a = std::lround(fa), b = std::lround(fb);
-      if (std::abs(fa - double(a)) > 1e-9 || std::abs(fb - double(b)) > 1e-9) lattice = false;
-      for (std::size_t k = 0; k < dirs.size() && lattice; ++k)
-        if (dirs[k].a == a && dirs[k].b == b) slot_of[i][e] = int(k);
-      if (slot_of[i][e] < 0) lattice = false;
-    }
-  }
+  // Lattice layout: slot k <-> lattice direction k, if every bond is a
+  // lattice vector.
+  const std::vector<dir_t> dirs = lattice_directions(q, D, re);
+  std::vector<std::vector<int>> slot_of;
+  const bool lattice = want_lattice && lattice_slots(adj, dirs, D, slot_of);
   if (lattice) {
     m.slots = int(dirs.size());
     m.lattice_layout = true;
