@@ -228,7 +228,12 @@ void model<Real>::reorder(std::span<const std::int32_t> perm) {
   } catch (const std::invalid_argument&) {
     throw std::invalid_argument("reorder: not a permutation");
   }
-  const particle_permutation& P = *pp;
+  reorder(*pp);
+}
+
+template <class Real>
+void model<Real>::reorder(const particle_permutation& P) {
+  if (P.size() != n) throw std::invalid_argument("reorder: permutation has the wrong size");
   for (auto* a : {&x0, &y0}) P.rows(*a);
   for (auto* a : {&id, &mat, &nbonds}) P.rows(*a);
   for (auto* a : {&inv_m, &inv_i, &mu, &lam, &vx, &vy, &om, &p, &fx, &fy, &tq}) P.rows(*a);

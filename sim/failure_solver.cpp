@@ -236,7 +236,7 @@ void failure_solver<Real>::resort() {
           ? row_permutation(x, y, m_.D, *std::min_element(m_.y0.begin(), m_.y0.begin() + long(n)))
           : morton_permutation(x, y, m_.D);
   const particle_permutation P(perm, S);
-  m_.reorder(perm);
+  m_.reorder(P);
   // the solver's per-slot and per-particle arrays
   for (auto* a : {&bonds_.r0x, &bonds_.r0y, &bonds_.sepx, &bonds_.sepy, &bonds_.w, &bonds_.inv_r0,
                   &bonds_.w_initial})
@@ -247,11 +247,7 @@ void failure_solver<Real>::resort() {
   for (auto* a : {&coh_, &tanphi_, &mass_, &slipped_, &broken_}) P.rows(*a);
   for (auto* a : {&real_, &fixed_, &ccount_}) P.rows(*a);
   compute_open_bits();
-  for (std::size_t q = 0; q < 4; ++q) {
-    avector<std::int32_t> blk(ccounts_.begin() + long(q * S), ccounts_.begin() + long((q + 1) * S));
-    P.rows(blk);
-    std::copy(blk.begin(), blk.end(), ccounts_.begin() + long(q * S));
-  }
+  P.slot_major(ccounts_, 4);  // the four per-particle counts, slot-major
   const int C = opt_.contact_capacity;
   for (auto* a : {&cr0x_, &cr0y_, &cinv_r0_, &cw_}) P.slot_major(*a, C);
   P.slot_major_indices(cj_, C);

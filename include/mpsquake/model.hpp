@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "mpsquake/aligned_vector.hpp"
+#include "mpsquake/permutation.hpp"
 #include "mpsquake/views.hpp"
 
 namespace mpsquake {
@@ -216,6 +217,9 @@ class model {
   /// Re-sorts the particles: new index k holds the particle that was at perm[k].
   /// Every array follows, neighbour indices are remapped, identities kept.
   void reorder(std::span<const std::int32_t> perm);
+  /// The same with the permutation built (a caller that moves its own
+  /// arrays with it too, as failure_solver's re-sort).
+  void reorder(const particle_permutation& p);
 
   /// Sorts the particles into the Morton order of their cells of size `cell`.
   void morton_sort(double cell);

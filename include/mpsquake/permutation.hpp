@@ -63,41 +63,42 @@ class particle_permutation {
 
   template <class V>
   void blocked(V& a, int slots) const {
-    V b = a;
-    for (int k = 0; k < slots; ++k)
-      for (std::size_t i = 0; i < perm_.size(); ++i)
-        b[slot_index(slots, k, i)] = a[slot_index(slots, k, std::size_t(perm_[i]))];
-    a.swap(b);
+    move_blocked(a, slots, [](auto v) { return v; });
   }
-
   template <class V>
   void slot_major(V& a, int slots) const {
-    V b = a;
-    for (std::size_t q = 0; q < std::size_t(slots); ++q)
-      for (std::size_t i = 0; i < perm_.size(); ++i)
-        b[q * stride_ + i] = a[q * stride_ + std::size_t(perm_[i])];
-    a.swap(b);
+    move_slot_major(a, slots, [](auto v) { return v; });
   }
-
   /// blocked(a, slots) for a table of particle indices, renamed as they move.
   template <class V>
   void blocked_indices(V& a, int slots) const {
-    V b = a;
-    for (int k = 0; k < slots; ++k)
-      for (std::size_t i = 0; i < perm_.size(); ++i)
-        b[slot_index(slots, k, i)] = index(a[slot_index(slots, k, std::size_t(perm_[i]))]);
-    a.swap(b);
+    move_blocked(a, slots, [this](auto j) { return index(j); });
   }
-
   /// slot_major(a, slots) for a table of particle indices, renamed as they move.
   template <class V>
   void slot_major_indices(V& a, int slots) const {
-    slot_major(a, slots);
-    for (std::size_t q = 0; q < std::size_t(slots); ++q)
-      for (std::size_t i = 0; i < perm_.size(); ++i) a[q * stride_ + i] = index(a[q * stride_ + i]);
+    move_slot_major(a, slots, [this](auto j) { return index(j); });
   }
 
  private:
+  // entry (k, perm[i]) moves to (k, i) through `f`; the padding stays
+  template <class V, class F>
+  void move_blocked(V& a, int slots, F f) const {
+    V b = a;
+    for (int k = 0; k < slots; ++k)
+      for (std::size_t i = 0; i < perm_.size(); ++i)
+        b[slot_index(slots, k, i)] = f(a[slot_index(slots, k, std::size_t(perm_[i]))]);
+    a.swap(b);
+  }
+  template <class V, class F>
+  void move_slot_major(V& a, int slots, F f) const {
+    V b = a;
+    for (std::size_t q = 0; q < std::size_t(slots); ++q)
+      for (std::size_t i = 0; i < perm_.size(); ++i)
+        b[q * stride_ + i] = f(a[q * stride_ + std::size_t(perm_[i])]);
+    a.swap(b);
+  }
+
   std::vector<std::int32_t> perm_;
   std::vector<std::int32_t> inv_;
   std::size_t stride_;
