@@ -74,11 +74,11 @@
 #include <vector>
 
 #include <mpsquake/executor.hpp>
-#include <mpsquake/sim/failure_solver.hpp>
+#include <mpsquake/failure_solver.hpp>
 #include <mpsquake/model.hpp>
 #include <mpsquake/sim/run.hpp>
 #include <mpsquake/sim/scene.hpp>
-#include <mpsquake/sim/solver.hpp>
+#include <mpsquake/solver.hpp>
 #include <mpsquake/timestep.hpp>
 
 #ifndef MPSQUAKE_SOURCE_DIR

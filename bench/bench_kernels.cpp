@@ -59,7 +59,7 @@
 #include <mpsquake/sim/motion.hpp>
 #include <mpsquake/sim/run.hpp>
 #include <mpsquake/sim/scenes.hpp>
-#include <mpsquake/sim/solver.hpp>
+#include <mpsquake/solver.hpp>
 #include <mpsquake/timestep.hpp>
 
 using namespace mpsquake;

@@ -9,7 +9,7 @@
 #include <mpsquake/kernels.hpp>
 #include <mpsquake/model.hpp>
 #include <mpsquake/executor.hpp>
-#include <mpsquake/sim/solver.hpp>
+#include <mpsquake/solver.hpp>
 #include <mpsquake/timestep.hpp>
 
 #include <cmath>

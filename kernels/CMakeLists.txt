@@ -1,5 +1,6 @@
-# mpsquake_kernels: storage, lattice generation, the elastic kernels (scalar
-# twins + xsimd per instruction set), dispatch, executors, time step.
+# mpsquake_kernels: storage, lattice generation, the kernels (scalar
+# twins + xsimd per instruction set), dispatch, executors, time step, and the
+# steppers that run them as a step graph (elastic_solver, failure_solver).
 add_library(mpsquake_kernels
   dispatch.cpp
   elastic_scalar.cpp
@@ -8,9 +9,17 @@ add_library(mpsquake_kernels
   contacts.cpp
   walls.cpp
   model.cpp
+  lattice_build.cpp
   diagnostics.cpp
   timestep.cpp
-  executor.cpp)
+  executor.cpp
+  solver.cpp
+  failure_solver.cpp
+  failure_step.cpp
+  verification/verification.cpp
+  verification/verification_cantilever.cpp
+  verification/verification_lattice.cpp
+  verification/verification_rayleigh.cpp)
 add_library(mpsquake::kernels ALIAS mpsquake_kernels)
 mpsquake_target_defaults(mpsquake_kernels)
 target_include_directories(mpsquake_kernels PUBLIC

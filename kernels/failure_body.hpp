@@ -101,6 +101,15 @@ struct failure_body {
     }
   }
 
+  // The one function over 100 lines in the kernel library, on purpose: the
+  // loop over a lane of particles and their slots keeps the bond's
+  // kinematics, stresses, the break test, the slip return and the sums in
+  // registers in one body, read top to bottom as Eqs. 31-37 of the spec.
+  // Code generation of these bodies is fragile: in the elastic kernel a
+  // change of its branch structure alone cost the AVX-512 bond pass 20 %
+  // (found and undone in 5e0e0f0). Splitting this body into helpers that
+  // pass a dozen lanes by reference is that kind of change, for a few lines
+  // under the guideline, so it stays whole.
   template <bool Lat, bool Jump>
   static void force(const neighbour_view<Real>& nv, const bond_state_view<Real>& bs,
                     const strength_view<Real>& st, const material_view<Real>& mv,

@@ -1,12 +1,11 @@
-# mpsquake_sim: the thin simulation layer (step graph, verification scenes,
+# mpsquake_sim: the thin simulation layer (the shared scenes, the run loop,
 # input motions, scene files, result files) and the mpsquake program.
 find_package(tomlplusplus REQUIRED)
 enable_language(C)  # FindHDF5 probes with a C compiler
 find_package(HDF5 REQUIRED COMPONENTS C)
 
-add_library(mpsquake_sim solver.cpp failure_solver.cpp failure_step.cpp verification.cpp scenes.cpp verification_lattice.cpp
-            verification_rayleigh.cpp verification_cantilever.cpp
-            motion.cpp scene_file.cpp scene/toml_reader.cpp scene/overrides.cpp
+add_library(mpsquake_sim scenes.cpp
+            motion.cpp accelerogram_file.cpp scene_file.cpp scene/toml_reader.cpp scene/overrides.cpp
             scene/geometry_checks.cpp scene/read_lattice.cpp scene/read_materials.cpp
             scene/read_geometry.cpp scene/read_failure.cpp scene/read_base.cpp
             scene/read_motion.cpp scene/read_run.cpp

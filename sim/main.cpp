@@ -22,7 +22,7 @@
 #include <filesystem>
 
 #include "mpsquake/sim/run.hpp"
-#include "mpsquake/sim/verification.hpp"
+#include "mpsquake/verification.hpp"
 
 #ifndef MPSQUAKE_SOURCE_DIR
 #define MPSQUAKE_SOURCE_DIR ""

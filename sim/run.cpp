@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <string>
 
-#include "mpsquake/sim/failure_solver.hpp"
+#include "mpsquake/failure_solver.hpp"
 #include "mpsquake/sim/simulation.hpp"
 #include "run_internal.hpp"
 

@@ -18,8 +18,8 @@
 #include <iterator>
 #include <optional>
 
-#include "mpsquake/sim/failure_solver.hpp"
-#include "mpsquake/sim/solver.hpp"
+#include "mpsquake/failure_solver.hpp"
+#include "mpsquake/solver.hpp"
 #include "simulation_impl.hpp"
 #include "state_archive.hpp"
 

@@ -5,7 +5,7 @@
 //
 // For re = 2.1 D and 3.1 D, Poisson ratio 0.25, 0.40, 0.49, P and S, and
 // 5 ... 80 particles per wavelength, runs the standing plane wave of
-// measure_plane_wave (sim/verification.cpp) and writes
+// measure_plane_wave (kernels/verification/verification.cpp) and writes
 //   DIR/dispersion.csv            re_over_D,poisson,kind,ppw,speed,theory,rel_error
 //   DIR/dispersion_modecheck.csv  the same runs against the eigenfrequency of the
 //                                 linearised discrete lattice (lattice_plane_wave_speed):
@@ -22,7 +22,7 @@
 #include <filesystem>
 #include <string>
 
-#include "mpsquake/sim/verification.hpp"
+#include "mpsquake/verification.hpp"
 
 #ifndef MPSQUAKE_RESULTS_DIR
 #define MPSQUAKE_RESULTS_DIR "bench/results"

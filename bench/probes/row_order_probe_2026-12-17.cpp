@@ -4,7 +4,7 @@
 #include <random>
 #include <mpsquake/executor.hpp>
 #include <mpsquake/model.hpp>
-#include <mpsquake/sim/solver.hpp>
+#include <mpsquake/solver.hpp>
 #include <mpsquake/timestep.hpp>
 using namespace mpsquake;
 int main(int argc, char** argv) {

@@ -29,7 +29,7 @@
 
 #include "mpsquake/executor.hpp"
 #include "mpsquake/model.hpp"
-#include "mpsquake/sim/solver.hpp"
+#include "mpsquake/solver.hpp"
 #include "mpsquake/timestep.hpp"
 
 using namespace mpsquake;

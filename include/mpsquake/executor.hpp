@@ -10,7 +10,7 @@
 // task callbacks work the same way); serial_executor and tbb_executor are the
 // two adapters shipped here.
 //
-// A solver's step is a table of stages (mpsquake/sim/step_table.hpp); the
+// A solver's step is a table of stages (mpsquake/step_table.hpp); the
 // executor turns it into a plan (executor::plan): by default the stages run
 // in table order, each stage's loops through parallel_for; tbb_executor
 // builds a oneTBB flow graph whose edges are the stages' dependencies. Every

@@ -16,7 +16,7 @@
 
 #include "mpsquake/diagnostics.hpp"
 #include "mpsquake/executor.hpp"
-#include "mpsquake/sim/failure_solver.hpp"
+#include "mpsquake/failure_solver.hpp"
 #include "mpsquake/sim/run.hpp"
 #include "mpsquake/sim/scene.hpp"
 #include "mpsquake/timestep.hpp"

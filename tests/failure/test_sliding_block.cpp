@@ -9,7 +9,7 @@
 #include <numbers>
 
 #include "mpsquake/executor.hpp"
-#include "mpsquake/sim/failure_solver.hpp"
+#include "mpsquake/failure_solver.hpp"
 #include "mpsquake/timestep.hpp"
 #include "newmark.hpp"
 

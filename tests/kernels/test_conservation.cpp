@@ -20,7 +20,7 @@
 
 #include "kt_common.hpp"
 #include "mpsquake/executor.hpp"
-#include "mpsquake/sim/solver.hpp"
+#include "mpsquake/solver.hpp"
 #include "mpsquake/timestep.hpp"
 
 using namespace kt;

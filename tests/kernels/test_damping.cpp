@@ -17,9 +17,9 @@
 
 #include "kt_common.hpp"
 #include "mpsquake/executor.hpp"
-#include "mpsquake/sim/solver.hpp"
+#include "mpsquake/solver.hpp"
 #include "mpsquake/timestep.hpp"
-#include "mpsquake/sim/verification.hpp"
+#include "mpsquake/verification.hpp"
 
 using namespace kt;
 

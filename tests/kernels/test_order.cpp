@@ -9,7 +9,7 @@
 
 #include "mpsquake/diagnostics.hpp"
 #include "mpsquake/sim/scenes.hpp"
-#include "mpsquake/sim/solver.hpp"
+#include "mpsquake/solver.hpp"
 
 using namespace mpsquake;
 

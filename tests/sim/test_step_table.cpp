@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "mpsquake/sim/failure_solver.hpp"
-#include "mpsquake/sim/solver.hpp"
+#include "mpsquake/failure_solver.hpp"
+#include "mpsquake/solver.hpp"
 
 using namespace mpsquake;
 

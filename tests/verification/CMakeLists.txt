@@ -1,24 +1,8 @@
 # Verification against exact answers (label "verification"; the heavier
 # cases, > 20 s, also carry "long"; verification_cantilever_40D, ~2 min, is
-# "long" only). Scenes: sim/verification*.cpp; references: tests/support/exact.
+# "long" only). Scenes: kernels/verification/*.cpp; references: tests/support/exact.
 mpsquake_add_test(NAME verification_wave_speeds LABELS verification
                   SOURCES test_wave_speeds.cpp TIMEOUT 120)
-
-# The other scenes live in sim/verification_{lattice,rayleigh,cantilever}.cpp;
-# skip their tests (with a warning) until mpsquake_sim lists them.
-get_target_property(_vt_sim_sources mpsquake_sim SOURCES)
-set(_vt_have_scenes ON)
-foreach(_f verification_lattice.cpp verification_rayleigh.cpp verification_cantilever.cpp)
-  string(FIND "${_vt_sim_sources}" "${_f}" _pos)
-  if(_pos EQUAL -1)
-    set(_vt_have_scenes OFF)
-  endif()
-endforeach()
-if(NOT _vt_have_scenes)
-  message(WARNING "mpsquake_sim lacks sim/verification_{lattice,rayleigh,cantilever}.cpp: "
-                  "only verification_wave_speeds is built")
-  return()
-endif()
 
 mpsquake_add_test(NAME verification_dispersion LABELS verification
                   SOURCES test_dispersion.cpp TIMEOUT 120)

@@ -14,7 +14,7 @@
 #include <cstdio>
 
 #include "exact.hpp"
-#include "mpsquake/sim/verification.hpp"
+#include "mpsquake/verification.hpp"
 
 namespace vt {
 

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "mpsquake/sim/verification.hpp"
+#include "mpsquake/verification.hpp"
 
 using namespace mpsquake;
 

@@ -10,7 +10,7 @@
 #include <numbers>
 
 #include "exact.hpp"
-#include "mpsquake/sim/verification.hpp"
+#include "mpsquake/verification.hpp"
 
 using namespace mpsquake;
 

@@ -16,7 +16,7 @@
 #include "mpsquake/diagnostics.hpp"
 #include "mpsquake/executor.hpp"
 #include "mpsquake/sim/run.hpp"
-#include "mpsquake/sim/solver.hpp"
+#include "mpsquake/solver.hpp"
 
 using namespace mpsquake;
 

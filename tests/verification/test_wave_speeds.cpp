@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "mpsquake/sim/verification.hpp"
+#include "mpsquake/verification.hpp"
 
 using namespace mpsquake;
 

@@ -10,7 +10,7 @@
 #include <mpsquake/executor.hpp>
 #include <mpsquake/model.hpp>
 #include <mpsquake/sim/scenes.hpp>
-#include <mpsquake/sim/solver.hpp>
+#include <mpsquake/solver.hpp>
 #include <mpsquake/timestep.hpp>
 using namespace mpsquake;
 template <class Real> void perturb(model<Real>& m) {

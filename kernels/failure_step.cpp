@@ -1,7 +1,7 @@
-// sim/failure_step.cpp: the step of a scene with failure as a table of
-// stages (see mpsquake/sim/failure_solver.hpp, docs/step-graph.md) and the
+// kernels/failure_step.cpp: the step of a scene with failure as a table of
+// stages (see mpsquake/failure_solver.hpp, docs/step-graph.md) and the
 // stages' bodies.
-#include "mpsquake/sim/failure_solver.hpp"
+#include "mpsquake/failure_solver.hpp"
 
 #include <algorithm>
 #include <atomic>

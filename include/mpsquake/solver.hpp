@@ -1,6 +1,7 @@
-// mpsquake/sim/solver.hpp: the time stepper of the simulation layer.
+// mpsquake/solver.hpp: the elastic stepper (kernel library: the step graph
+// over the elastic kernels, for the simulation layer and for host solvers).
 //
-// One step is a table of stages (stages(), mpsquake/sim/step_table.hpp,
+// One step is a table of stages (stages(), mpsquake/step_table.hpp,
 // docs/step-graph.md):
 //
 //   bond                    reads u^n, theta^n; writes p and the elastic pair
@@ -30,8 +31,8 @@
 #include "mpsquake/executor.hpp"
 #include "mpsquake/kernels.hpp"
 #include "mpsquake/model.hpp"
-#include "mpsquake/sim/motion.hpp"
-#include "mpsquake/sim/step_table.hpp"
+#include "mpsquake/motion.hpp"
+#include "mpsquake/step_table.hpp"
 #include "mpsquake/timestep.hpp"
 
 namespace mpsquake {

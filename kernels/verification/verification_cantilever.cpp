@@ -1,12 +1,12 @@
-// sim/verification_cantilever.cpp: first bending mode of a clamped cantilever.
+// kernels/verification/verification_cantilever.cpp: first bending mode of a clamped cantilever.
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
-#include "mpsquake/sim/solver.hpp"
+#include "mpsquake/solver.hpp"
 #include "mpsquake/timestep.hpp"
-#include "mpsquake/sim/verification.hpp"
+#include "mpsquake/verification.hpp"
 
 namespace mpsquake {
 

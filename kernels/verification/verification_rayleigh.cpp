@@ -1,13 +1,13 @@
-// sim/verification_rayleigh.cpp: standing Rayleigh wave in a half-space block,
+// kernels/verification/verification_rayleigh.cpp: standing Rayleigh wave in a half-space block,
 // and the zero-crossing period shared by the modal measurements.
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
-#include "mpsquake/sim/solver.hpp"
+#include "mpsquake/solver.hpp"
 #include "mpsquake/timestep.hpp"
-#include "mpsquake/sim/verification.hpp"
+#include "mpsquake/verification.hpp"
 
 namespace mpsquake {
 

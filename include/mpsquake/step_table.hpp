@@ -1,4 +1,4 @@
-// mpsquake/sim/step_table.hpp: a solver's step as a table of stages.
+// mpsquake/step_table.hpp: a solver's step as a table of stages.
 //
 // Each solver describes its step as a constant table (elastic_solver::
 // stages(), failure_solver::stages()): per stage a name that says what it

@@ -1,11 +1,11 @@
-// sim/verification.cpp: standing-wave measurement of the lattice wave speeds.
-#include "mpsquake/sim/verification.hpp"
+// kernels/verification/verification.cpp: standing-wave measurement of the lattice wave speeds.
+#include "mpsquake/verification.hpp"
 
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
-#include "mpsquake/sim/solver.hpp"
+#include "mpsquake/solver.hpp"
 #include "mpsquake/timestep.hpp"
 
 namespace mpsquake {

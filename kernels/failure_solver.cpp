@@ -1,6 +1,6 @@
-// sim/failure_solver.cpp: the step of a scene with failure (see
-// mpsquake/sim/failure_solver.hpp).
-#include "mpsquake/sim/failure_solver.hpp"
+// kernels/failure_solver.cpp: the step of a scene with failure (see
+// mpsquake/failure_solver.hpp).
+#include "mpsquake/failure_solver.hpp"
 
 #include "mpsquake/diagnostics.hpp"
 

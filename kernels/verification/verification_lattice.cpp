@@ -1,4 +1,4 @@
-// sim/verification_lattice.cpp: the plane-wave eigenfrequency of the
+// kernels/verification/verification_lattice.cpp: the plane-wave eigenfrequency of the
 // linearised discrete lattice, an independent check of measure_plane_wave
 // (which mode it measured, and how much of its error is the lattice's own
 // dispersion rather than the time integration).
@@ -7,12 +7,12 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "mpsquake/sim/verification.hpp"
+#include "mpsquake/verification.hpp"
 
 namespace mpsquake {
 
 namespace {
-// The same box as measure_plane_wave (sim/verification.cpp): ppw particles per
+// The same box as measure_plane_wave (kernels/verification/verification.cpp): ppw particles per
 // wavelength, the wavelength repeated until the period is >= 3 re, periodic
 // in both directions.
 template <class Real>

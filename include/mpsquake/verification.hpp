@@ -1,5 +1,6 @@
-// mpsquake/sim/verification.hpp: small scenes with exact answers, shared by the
-// tests, the benchmarks and the `mpsquake waves` job.
+// mpsquake/verification.hpp: small scenes with exact answers (kernel library:
+// they use only the kernels and steppers), shared by the tests, the
+// benchmarks, the `mpsquake waves` job and any host checking its embedding.
 #pragma once
 #include <string>
 #include <vector>
@@ -42,8 +43,8 @@ wave_measurement measure_plane_wave(const material& mat, wave_kind kind, int ppw
 
 // ---------------------------------------------------------------------------
 // Appended: lattice dispersion, Rayleigh surface wave, cantilever beam
-// (sim/verification_lattice.cpp, sim/verification_rayleigh.cpp,
-// sim/verification_cantilever.cpp).
+// (kernels/verification/verification_lattice.cpp, kernels/verification/verification_rayleigh.cpp,
+// kernels/verification/verification_cantilever.cpp).
 // ---------------------------------------------------------------------------
 #include <array>
 #include <cstddef>

@@ -1,5 +1,5 @@
-// sim/solver.cpp: the elastic step graph.
-#include "mpsquake/sim/solver.hpp"
+// kernels/solver.cpp: the elastic step graph.
+#include "mpsquake/solver.hpp"
 
 #include <iterator>
 #include <stdexcept>

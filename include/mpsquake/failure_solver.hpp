@@ -1,6 +1,6 @@
-// mpsquake/sim/failure_solver.hpp: the time stepper of a scene with failure.
+// mpsquake/failure_solver.hpp: the time stepper of a scene with failure.
 //
-// One step is a table of stages (stages(), mpsquake/sim/step_table.hpp,
+// One step is a table of stages (stages(), mpsquake/step_table.hpp,
 // docs/step-graph.md); the executor makes its plan (executor::plan): with a
 // tbb_executor a oneTBB flow graph whose edges follow from the arrays each
 // stage reads and writes, otherwise the stages in order. By default
@@ -52,8 +52,8 @@
 #include "mpsquake/executor.hpp"
 #include "mpsquake/failure.hpp"
 #include "mpsquake/model.hpp"
-#include "mpsquake/sim/motion.hpp"
-#include "mpsquake/sim/step_table.hpp"
+#include "mpsquake/motion.hpp"
+#include "mpsquake/step_table.hpp"
 #include "mpsquake/timestep.hpp"
 
 namespace mpsquake {
@@ -242,7 +242,7 @@ class failure_solver {
   strength_view<Real> strength() const;
 
  private:
-  // the stages' bodies (sim/failure_step.cpp)
+  // the stages' bodies (kernels/failure_step.cpp)
   void candidates();
   void pressure_chunk(std::size_t b, std::size_t e);
   void force_chunk(std::size_t b, std::size_t e);
@@ -256,7 +256,7 @@ class failure_solver {
   void integrate_chunk(std::size_t b, std::size_t e);
   void swap();
   void count_step();
-  struct step_views;               ///< the views every stage reads (sim/failure_step.cpp)
+  struct step_views;               ///< the views every stage reads (kernels/failure_step.cpp)
   /// The force pass over [b, e) and the open slots of the particles whose bonds broke
   void force_range(const step_views& v, std::size_t b, std::size_t e, std::atomic<bool>& broke);
   step_views views_now();
