@@ -1,28 +1,61 @@
 #!/usr/bin/python3
-"""Draw the deformed slope of a collapse run (DIR/result.h5) as PNG.
+"""Draw the slope of a collapse run (DIR/result.h5) as PNG: deformed shape and failure line.
 
     scripts/plot_collapse.py RESULT_DIR [--snapshot K ...] [--all-stages] [--out DIR]
+                             [--colour-scale log|linear]
 
-Each picture shows the particles at their deformed positions x0 + ux,
-y0 + uy (/particles/x0, y0; /snapshots/NNNNNN/ux, uy), coloured by the
-displacement magnitude |u|, with the broken bonds of that snapshot
-(/snapshots/NNNNNN/broken: int32 [k][2] pairs of indices into the /particles
-order; absent or empty when none) drawn as black segments between the
-deformed positions of their two particles: the failure line. Equal axis
-aspect; particles as discs of diameter D (the root attribute D, else the
-smallest spacing of x0).
+Each picture has two panels over the same x axis:
+
+  deformed  the particles at their deformed positions x0 + ux, y0 + uy
+            (/particles/x0, y0; /snapshots/NNNNNN/ux, uy: relative to the
+            table), coloured by the displacement since the static state
+            under gravity, |u - u_static| (u_static: the snapshot at t = 0,
+            which the run writes at the end of the static stage; the time of
+            a run with gravity starts there). This is the displacement the
+            stage report names (/collapse slope_top_ux_m, slope_top_uy_m are
+            the same difference at the collapse receiver). A file without a
+            snapshot at t = 0 (no periodic snapshots, or a run restored part
+            way) has no static state to subtract: the colour is then |u|,
+            settlement included, the colour bar says so and a note is printed.
+            The reference outline (geometry.domain) is drawn dashed.
+  reference the particles at their reference positions x0, y0 (grey) with
+            the broken bonds of that snapshot (/snapshots/NNNNNN/broken: int32
+            [k][2] pairs of indices into the /particles order; absent or
+            empty when none) marked at the midpoints of their two particles'
+            reference positions: the failure line on the undeformed section,
+            where a geotechnical engineer draws it. Bonds broken since the
+            previous stage end are red, those broken before it black.
+
+Both panels mark the container: its rigid table particles (the two rows
+below the domain; the material index after the scene's materials) dark grey,
+the side walls as grey bars. In the deformed panel the wall is black where a
+particle touches it (centre within D/2 of it, the contact test of
+kernels/walls.cpp). A wall pushes and never pulls: the line at the bottom
+gives, for each side wall, the largest gap between it and the column of
+particles beside it in the snapshots up to this one (a snapshot every
+output.snapshot_dt_s: a lower bound). The soil leaving the back wall and
+striking it again is what cracks it along that wall and the table
+(docs/result-files.md, "Collapse pictures").
+
+One colour scale for all the pictures of one call (the stages, the final
+and --snapshot pictures alike), logarithmic by default over five decades
+below the largest displacement drawn, so stages of millimetres and a
+collapse of metres can be compared; the axes are the same in every picture.
+Equal axis aspect; particles as discs of diameter D (the root attribute D,
+else the smallest spacing of x0).
 
   --snapshot K ...  snapshot_<K>.png for each K (0-based; negative counts
                     from the end: -1 is the last complete snapshot)
   --all-stages      collapse_stage_<k>.png for every row of the stage report
                     (group /collapse: 1-D datasets stage (i4), amplitude_m_s2,
                     t_end_s, slope_top_ux_m (permanent displacement relative
-                    to the table), slipping (i8), broken (i8), snapshot (i4:
-                    the snapshot written at that stage end)), titled with the
-                    stage, its amplitude (gal) and the displacement, plus
-                    collapse_final.png (the last snapshot)
+                    to the table and the static state), slipping (i8), broken
+                    (i8), snapshot (i4: the snapshot written at that stage
+                    end)), titled with the stage, its amplitude (gal) and the
+                    displacement, plus collapse_final.png (the last snapshot)
   (neither)         collapse_final.png only
   --out DIR         where the PNGs go (default: RESULT_DIR)
+  --colour-scale S  log (default) or linear (0 to the largest displacement)
 
 RESULT_DIR may also be the result.h5 file itself. A run stopped part way
 draws what it wrote (the /snapshots attribute `count` is the number of
@@ -34,6 +67,7 @@ it writes.
 import argparse
 import os
 import sys
+import tomllib
 
 import matplotlib
 
@@ -42,13 +76,22 @@ import h5py  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.collections import EllipseCollection, LineCollection  # noqa: E402
+from matplotlib.colors import LogNorm, Normalize  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 
 REPORT_FIELDS = ("stage", "amplitude_m_s2", "t_end_s", "slope_top_ux_m", "slipping", "broken",
                  "snapshot")
+LOG_DECADES = 5  # the log colour scale spans vmax / 10^5 .. vmax
+NEW_COLOUR = "#d62728"  # bonds broken since the previous stage end
+OLD_COLOUR = "black"
 
 
 def fail(msg):
     sys.exit(f"plot_collapse.py: {msg}")
+
+
+def note(msg):
+    print(f"plot_collapse.py: {msg}", file=sys.stderr)
 
 
 def snapshot_names(f, path):
@@ -84,6 +127,37 @@ def read_report(f, path):
     return {k: v[:n] for k, v in rep.items()}
 
 
+def attr_text(f, name):
+    v = f.attrs.get(name, "")
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def scene_of(f):
+    """The scene as read (root attribute scene_text) with the --set overrides
+    (attribute overrides, key=value lines) applied as far as plain keys go;
+    {} when there is none or it does not parse."""
+    try:
+        sc = tomllib.loads(attr_text(f, "scene_text"))
+    except (tomllib.TOMLDecodeError, ValueError):
+        return {}
+    for line in attr_text(f, "overrides").splitlines():
+        key, eq, value = line.partition("=")
+        if not eq:
+            continue
+        try:
+            v = tomllib.loads(f"v = {value.strip()}")["v"]
+        except tomllib.TOMLDecodeError:
+            continue
+        node, parts = sc, key.strip().split(".")
+        for p in parts[:-1]:
+            node = node.get(p) if isinstance(node, dict) else None
+            if not isinstance(node, dict):
+                break
+        else:
+            node[parts[-1]] = v
+    return sc
+
+
 class result:
     def __init__(self, path):
         self.path = path
@@ -101,10 +175,44 @@ class result:
         self.names = snapshot_names(f, path)
         self.D = spacing(f, self.x0, self.y0)
         self.report = read_report(f, path)
+        sc = scene_of(f)
+        # the container: its rigid table particles carry the material index
+        # after the scene's materials (sim/scene_body.cpp), its walls stand at
+        # the domain's x extent (sim/simulation.cpp)
+        self.table = np.zeros(self.n, dtype=bool)
+        self.walls = []
+        self.outline = None
+        dom = sc.get("geometry", {}).get("domain") if isinstance(sc.get("geometry"), dict) else None
+        if isinstance(dom, list) and len(dom) >= 3:
+            try:
+                self.outline = np.array(dom, dtype=float).reshape(-1, 2)
+            except (TypeError, ValueError):
+                self.outline = None
+        cont = sc.get("container", {})
+        if isinstance(cont, dict) and cont.get("enabled") is True:
+            mats = sc.get("materials", [])
+            if "particles/material" in f and isinstance(mats, list):
+                self.table = f["particles/material"][()] == len(mats)
+            body = ~self.table
+            if self.outline is not None:
+                self.walls = [float(self.outline[:, 0].min()), float(self.outline[:, 0].max())]
+            elif body.any():
+                self.walls = [float(self.x0[body].min()) - self.D / 2,
+                              float(self.x0[body].max()) + self.D / 2]
+        self.body = ~self.table
+        self.u_static, self.static_name = self.find_static()
 
-    def snapshot(self, k):
-        """(t, x, y, |u|, broken pairs [m][2]) of snapshot k."""
-        name = self.names[k]
+    def find_static(self):
+        """(ux, uy) of the static state under gravity: the snapshot at t = 0
+        (docs/result-files.md); (None, None) when the file has none."""
+        for name in self.names[:1]:
+            g = self.f["snapshots"][name]
+            if "t" in g and float(g["t"][()]) == 0.0:
+                ux, uy = self.read_u(name)
+                return (ux, uy), name
+        return None, None
+
+    def read_u(self, name):
         g = self.f["snapshots"][name]
         where = f"{self.path}:/snapshots/{name}"
         for d in ("ux", "uy"):
@@ -115,6 +223,14 @@ class result:
         if ux.shape != (self.n,) or uy.shape != (self.n,):
             fail(f"{where}: expected ux, uy of {self.n} values (the particles), got "
                  f"{ux.shape}, {uy.shape}")
+        return ux, uy
+
+    def snapshot(self, k):
+        """(t, ux, uy, broken pairs [m][2]) of snapshot k."""
+        name = self.names[k]
+        g = self.f["snapshots"][name]
+        where = f"{self.path}:/snapshots/{name}"
+        ux, uy = self.read_u(name)
         t = float(g["t"][()]) if "t" in g else float("nan")
         broken = np.zeros((0, 2), dtype=np.int64)
         if "broken" in g:
@@ -126,41 +242,213 @@ class result:
                 if broken.min() < 0 or broken.max() >= self.n:
                     fail(f"{where}/broken: expected indices 0..{self.n - 1} into /particles, "
                          f"got {broken.min()}..{broken.max()}")
-        return t, self.x0 + ux, self.y0 + uy, np.hypot(ux, uy), broken
+        return t, ux, uy, broken
+
+    def displacement(self, ux, uy):
+        """The colour field: |u - u_static| (|u| without a static state)."""
+        if self.u_static is None:
+            return np.hypot(ux, uy)
+        return np.hypot(ux - self.u_static[0], uy - self.u_static[1])
+
+    def midpoints(self, pairs):
+        """Reference midpoints [m][2] of bond pairs."""
+        return np.column_stack([0.5 * (self.x0[pairs[:, 0]] + self.x0[pairs[:, 1]]),
+                                0.5 * (self.y0[pairs[:, 0]] + self.y0[pairs[:, 1]])])
+
+    def wall_contacts(self, x):
+        """Particles whose deformed centre is within D/2 of a side wall (the
+        contact test of kernels/walls.cpp)."""
+        c = np.zeros(self.n, dtype=bool)
+        if len(self.walls) == 2:
+            c = self.body & ((x - self.walls[0] < self.D / 2) | (self.walls[1] - x < self.D / 2))
+        return c
+
+    def wall_gaps(self, k):
+        """[(gap, t) left, (gap, t) right]: the largest gap (m) between a side
+        wall and a particle of the column beside it (reference centre within
+        D of the wall) in the snapshots 0..k, and that snapshot's time."""
+        if len(self.walls) != 2:
+            return []
+        if not hasattr(self, "_gaps"):
+            left = self.body & (self.x0 - self.walls[0] < self.D)
+            right = self.body & (self.walls[1] - self.x0 < self.D)
+            self._gaps = []
+            for name in self.names:
+                g = self.f["snapshots"][name]
+                x = self.x0 + self.read_u(name)[0]
+                t = float(g["t"][()]) if "t" in g else float("nan")
+                gl = float(np.max(x[left] - self.walls[0])) - self.D / 2 if left.any() else 0.0
+                gr = float(np.max(self.walls[1] - x[right])) - self.D / 2 if right.any() else 0.0
+                self._gaps.append((t, gl, gr))
+        out = []
+        for side in (1, 2):
+            j = max(range(k + 1), key=lambda i: self._gaps[i][side])
+            out.append((self._gaps[j][side], self._gaps[j][0]))
+        return out
 
 
-def draw(res, k, title, out_png):
-    t, x, y, umag, broken = res.snapshot(k)
-    span_x = float(np.ptp(x)) if x.size else 1.0
-    span_y = float(np.ptp(y)) if y.size else 1.0
-    width = 10.0
-    height = max(3.0, min(10.0, width * (span_y + 2 * res.D) / max(span_x + 2 * res.D, 1e-30) + 1.2))
-    fig, ax = plt.subplots(figsize=(width, height))
-    d = np.full(x.size, res.D)
-    discs = EllipseCollection(d, d, np.zeros(x.size), units="xy", offsets=np.column_stack([x, y]),
-                              offset_transform=ax.transData, cmap="viridis", linewidths=0)
-    discs.set_array(umag)
-    discs.set_clim(0.0, max(float(umag.max()) if umag.size else 0.0, 1e-30))
-    ax.add_collection(discs)
+def pair_keys(pairs):
+    lo, hi = np.minimum(pairs[:, 0], pairs[:, 1]), np.maximum(pairs[:, 0], pairs[:, 1])
+    return lo * (1 << 32) + hi
+
+
+class picture:
+    """One PNG to draw: snapshot k, its title, and the snapshot whose broken
+    bonds count as earlier (the previous stage end; None: all count as new)."""
+
+    def __init__(self, k, title, png, before=None):
+        self.k, self.title, self.png, self.before = k, title, png, before
+
+
+class frame:
+    """What every picture of one call shares: colour norm and axis limits."""
+
+    def __init__(self, res, pics, scale):
+        vmax, lo, hi = 0.0, [], []
+        for p in pics:
+            _, ux, uy, _ = res.snapshot(p.k)
+            d = res.displacement(ux, uy)[res.body]
+            if d.size:
+                vmax = max(vmax, float(np.max(d)))
+            x, y = res.x0 + ux, res.y0 + uy
+            lo.append((x.min(), y.min()))
+            hi.append((x.max(), y.max()))
+        vmax = max(vmax, 1e-30)
+        self.vmax = vmax
+        if scale == "log":
+            self.norm = LogNorm(vmin=vmax / 10**LOG_DECADES, vmax=vmax, clip=False)
+        else:
+            self.norm = Normalize(vmin=0.0, vmax=vmax)
+        lo = np.min(np.array(lo + [(res.x0.min(), res.y0.min())]), axis=0) - res.D
+        hi = np.max(np.array(hi + [(res.x0.max(), res.y0.max())]), axis=0) + res.D
+        self.xlim = (float(lo[0]), float(hi[0]))
+        self.ylim_def = (float(lo[1]), float(hi[1]))
+        self.ylim_ref = (float(res.y0.min() - res.D), float(res.y0.max() + res.D))
+
+
+def discs(ax, res, x, y, mask, **kw):
+    d = np.full(int(mask.sum()), res.D)
+    c = EllipseCollection(d, d, np.zeros(d.size), units="xy",
+                          offsets=np.column_stack([x[mask], y[mask]]),
+                          offset_transform=ax.transData, **kw)
+    ax.add_collection(c)
+    return c
+
+
+def walls(ax, res, ylim, xy=None):
+    """The side walls as grey bars; with the deformed positions xy, the
+    heights where a particle touches a wall in black (the wall contacts).
+    Returns the legend handles."""
+    if len(res.walls) != 2:
+        return []
+    bottom = float(res.y0[res.table].max() + res.D / 2) if res.table.any() else ylim[0]
+    ax.add_collection(LineCollection([[(xw, bottom), (xw, ylim[1])] for xw in res.walls],
+                                     colors="0.7", linewidths=4, zorder=1, capstyle="butt"))
+    handles = [Line2D([], [], color="0.7", lw=4, label="side wall")]
+    if xy is not None:
+        x, y = xy
+        touch = res.wall_contacts(x)
+        if touch.any():
+            xw = np.where(x - res.walls[0] < res.D / 2, res.walls[0], res.walls[1])
+            seg = [[(xw[i], y[i] - res.D / 2), (xw[i], y[i] + res.D / 2)]
+                   for i in np.flatnonzero(touch)]
+            ax.add_collection(LineCollection(seg, colors="black", linewidths=4, zorder=1,
+                                             capstyle="butt"))
+            handles.append(Line2D([], [], color="black", lw=4,
+                                  label=f"touching a wall ({int(touch.sum())} particles)"))
+    return handles
+
+
+def wall_text(res, k):
+    """The caption line on the walls: the largest gaps seen so far."""
+    gaps = res.wall_gaps(k)
+    if not gaps:
+        return ""
+    parts = []
+    for side, (g, t) in zip(("left", "right"), gaps):
+        parts.append(f"{side} wall: off it by up to {g:.3g} m ({time_text(t)})" if g > 1e-3 * res.D
+                     else f"{side} wall: in contact (gaps below D/1000)")
+    return ("; ".join(parts) + " in the snapshots so far (a wall pushes, never pulls: "
+            "docs/result-files.md, collapse pictures)")
+
+
+def draw(res, fr, pic, cmap):
+    t, ux, uy, broken = res.snapshot(pic.k)
+    x, y = res.x0 + ux, res.y0 + uy
+    du = res.displacement(ux, uy)
+    span_x = fr.xlim[1] - fr.xlim[0]
+    h_def = (fr.ylim_def[1] - fr.ylim_def[0]) / span_x
+    h_ref = (fr.ylim_ref[1] - fr.ylim_ref[0]) / span_x
+    axes_w = 7.4  # inches of axes width (the colour bar beside)
+    fig, (ad, ar) = plt.subplots(2, 1, figsize=(10.0, min(14.0, axes_w * (h_def + h_ref) + 1.9)),
+                                 sharex=True, layout="constrained",
+                                 gridspec_kw={"height_ratios": [h_def, h_ref]})
+    # marker sizes in points: a disc of diameter D, a broken-bond mark of D/3 (at least 2 pt)
+    pt_per_m = 72 * axes_w / span_x
+
+    # deformed shape, coloured by the displacement since the static state
+    handles = walls(ad, res, fr.ylim_def, (x, y))
+    if res.outline is not None:
+        ad.plot(np.append(res.outline[:, 0], res.outline[0, 0]),
+                np.append(res.outline[:, 1], res.outline[0, 1]),
+                ls="--", lw=0.8, color="0.3", zorder=3)
+        handles.append(Line2D([], [], ls="--", lw=0.8, color="0.3", label="reference outline"))
+    col = discs(ad, res, x, y, res.body, cmap=cmap, norm=fr.norm, linewidths=0, zorder=2)
+    col.set_array(np.maximum(du[res.body], fr.norm.vmin) if isinstance(fr.norm, LogNorm)
+                  else du[res.body])
+    if res.table.any():
+        discs(ad, res, x, y, res.table, facecolors="0.35", linewidths=0, zorder=2)
+        handles.append(Line2D([], [], ls="", marker="o", color="0.35", label="table (rigid)"))
+    ad.legend(handles=handles, loc="upper right", fontsize=7)
+    ad.set_ylim(*fr.ylim_def)
+    ad.set_aspect("equal")
+    ad.set_ylabel("y (m)")
+    ad.set_title("deformed: x0 + u, y0 + u (relative to the table)", fontsize=8, loc="left")
+
+    # reference configuration with the broken bonds at their reference midpoints
+    handles = walls(ar, res, fr.ylim_ref)
+    discs(ar, res, res.x0, res.y0, res.body, facecolors="0.87", linewidths=0, zorder=2)
+    if res.table.any():
+        discs(ar, res, res.x0, res.y0, res.table, facecolors="0.35", linewidths=0, zorder=2)
     if len(broken):
-        seg = np.stack([np.column_stack([x[broken[:, 0]], y[broken[:, 0]]]),
-                        np.column_stack([x[broken[:, 1]], y[broken[:, 1]]])], axis=1)
-        ax.add_collection(LineCollection(seg, colors="black", linewidths=0.8, zorder=3,
-                                         label=f"broken bonds ({len(broken)})"))
-        ax.legend(loc="upper right", fontsize=8)
-    pad = res.D
-    if x.size:
-        ax.set_xlim(float(x.min()) - pad, float(x.max()) + pad)
-        ax.set_ylim(float(y.min()) - pad, float(y.max()) + pad)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_title(title, fontsize=10)
-    fig.colorbar(discs, ax=ax, label="displacement |u| (m)", shrink=0.8)
-    fig.tight_layout()
-    fig.savefig(out_png, dpi=120)
+        mid = res.midpoints(broken)
+        new = np.ones(len(broken), dtype=bool)
+        if pic.before is not None:
+            earlier = res.snapshot(pic.before)[3]
+            if len(earlier):
+                new = ~np.isin(pair_keys(broken), pair_keys(earlier))
+        s = max(2.0, pt_per_m * res.D / 3) ** 2
+        groups = ((~new, OLD_COLOUR, "broken before the previous stage end"),
+                  (new, NEW_COLOUR, "broken since the previous stage end"))
+        if pic.before is None:
+            groups = ((new, OLD_COLOUR, "broken bonds"),)
+        for m, c, label in groups:
+            if m.any():
+                ar.scatter(mid[m, 0], mid[m, 1], s=s, c=c, lw=0, zorder=3)
+                handles.append(Line2D([], [], ls="", marker="o", ms=4, color=c,
+                                      label=f"{label} ({int(m.sum())})"))
+    ar.legend(handles=handles, loc="upper right", fontsize=7)
+    ar.set_xlim(*fr.xlim)
+    ar.set_ylim(*fr.ylim_ref)
+    ar.set_aspect("equal")
+    ar.set_xlabel("x (m)")
+    ar.set_ylabel("y0 (m)")
+    ar.set_title("reference: x0, y0, the broken bonds at the midpoints of their two particles "
+                 "(the failure line)", fontsize=8, loc="left")
+    note_text = wall_text(res, pic.k)
+    if note_text:
+        fig.supxlabel(note_text, fontsize=7)
+
+    if res.u_static is not None:
+        label = "|u - u_static| (m): displacement since the static state under gravity"
+    else:
+        label = "|u| (m), settlement under gravity included\n(no static state at t = 0 in the file)"
+    fig.colorbar(col, ax=[ad, ar], label=label, shrink=0.9, pad=0.02,
+                 extend="min" if isinstance(fr.norm, LogNorm) else "neither")
+    fig.suptitle(pic.title, fontsize=10)
+    fig.savefig(pic.png, dpi=120)
     plt.close(fig)
-    print(out_png)
+    print(pic.png)
 
 
 def time_text(t):
@@ -175,6 +463,8 @@ def main():
     ap.add_argument("--all-stages", action="store_true",
                     help="one PNG per stage of /collapse, plus collapse_final.png")
     ap.add_argument("--out", help="directory for the PNGs (default: RESULT_DIR)")
+    ap.add_argument("--colour-scale", choices=("log", "linear"), default="log",
+                    help="the colour scale shared by all pictures (default: log)")
     a = ap.parse_args()
 
     path = a.result_dir
@@ -189,37 +479,44 @@ def main():
     ns = len(res.names)
     if ns == 0:
         fail(f"{path}: no complete snapshot to draw (/snapshots is empty or missing)")
-    scene = res.f.attrs.get("scene_name", "")
-    if isinstance(scene, bytes):
-        scene = scene.decode()
+    if res.u_static is None:
+        note(f"{path}: no snapshot at t = 0 (the static state under gravity): colouring by |u|, "
+             "the settlement under gravity included")
+    scene = attr_text(res.f, "scene_name")
     prefix = f"{scene}: " if scene else ""
+    rep = res.report
+    stage_snaps = sorted({int(s) for s in rep["snapshot"] if 0 <= int(s) < ns}) if rep else []
 
+    def before(k):  # the previous stage end's snapshot, or None
+        b = [s for s in stage_snaps if s < k]
+        return b[-1] if b else None
+
+    pics = []
     for k in a.snapshot or []:
         kk = k + ns if k < 0 else k
         if not 0 <= kk < ns:
             fail(f"--snapshot {k}: expected -{ns} <= K < {ns} ({ns} complete snapshots)")
         t = res.snapshot(kk)[0]
-        draw(res, kk, f"{prefix}snapshot {kk}, {time_text(t)}",
-             os.path.join(out, f"snapshot_{kk}.png"))
+        pics.append(picture(kk, f"{prefix}snapshot {kk}, {time_text(t)}",
+                            os.path.join(out, f"snapshot_{kk}.png"), before(kk)))
 
-    rep = res.report
     if a.all_stages:
         if rep is None or len(rep["stage"]) == 0:
-            print(f"plot_collapse.py: {path}: no stage report (/collapse absent or empty): "
-                  "collapse_final.png only", file=sys.stderr)
+            note(f"{path}: no stage report (/collapse absent or empty): collapse_final.png only")
         else:
             for r in range(len(rep["stage"])):
                 stage, snap = int(rep["stage"][r]), int(rep["snapshot"][r])
                 if not 0 <= snap < ns:
-                    print(f"plot_collapse.py: {path}: stage {stage}: snapshot {snap} is not "
-                          f"there ({ns} complete snapshots); skipped", file=sys.stderr)
+                    note(f"{path}: stage {stage}: snapshot {snap} is not there "
+                         f"({ns} complete snapshots); skipped")
                     continue
                 title = (f"{prefix}stage {stage}: {100 * float(rep['amplitude_m_s2'][r]):.6g} gal, "
                          f"end t = {float(rep['t_end_s'][r]):.6g} s\n"
-                         f"slope-top permanent displacement {float(rep['slope_top_ux_m'][r]):.4g} m, "
-                         f"slipping bonds {int(rep['slipping'][r])}, "
+                         f"slope-top permanent displacement {float(rep['slope_top_ux_m'][r]):.4g} m "
+                         f"(x, since the static state), slipping bonds {int(rep['slipping'][r])}, "
                          f"broken bonds {int(rep['broken'][r])}")
-                draw(res, snap, title, os.path.join(out, f"collapse_stage_{stage}.png"))
+                pics.append(picture(snap, title, os.path.join(out, f"collapse_stage_{stage}.png"),
+                                    before(snap)))
 
     if a.all_stages or not a.snapshot:
         last = ns - 1
@@ -231,7 +528,12 @@ def main():
                       f"({100 * float(rep['amplitude_m_s2'][r]):.6g} gal): slope-top "
                       f"{float(rep['slope_top_ux_m'][r]):.4g} m, broken bonds "
                       f"{int(rep['broken'][r])}")
-        draw(res, last, title, os.path.join(out, "collapse_final.png"))
+        pics.append(picture(last, title, os.path.join(out, "collapse_final.png"), before(last)))
+
+    fr = frame(res, pics, a.colour_scale)
+    cmap = plt.get_cmap("viridis").copy()
+    for p in pics:
+        draw(res, fr, p, cmap)
 
 
 if __name__ == "__main__":
