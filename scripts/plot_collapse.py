@@ -360,16 +360,16 @@ def walls(ax, res, ylim, xy=None):
 
 
 def wall_text(res, k):
-    """The caption line on the walls: the largest gaps seen so far."""
+    """The caption line on the walls: the largest gaps in the snapshots so far."""
     gaps = res.wall_gaps(k)
     if not gaps:
         return ""
     parts = []
     for side, (g, t) in zip(("left", "right"), gaps):
-        parts.append(f"{side} wall: off it by up to {g:.3g} m ({time_text(t)})" if g > 1e-3 * res.D
-                     else f"{side} wall: in contact (gaps below D/1000)")
-    return ("; ".join(parts) + " in the snapshots so far (a wall pushes, never pulls: "
-            "docs/result-files.md, collapse pictures)")
+        parts.append(f"{side} wall: soil off it by up to {g:.3g} m ({time_text(t)})"
+                     if g > 1e-3 * res.D else f"{side} wall: no gap above D/1000")
+    return (f"{'; '.join(parts)}, in the {k + 1} snapshots up to this one (a wall pushes, never "
+            "pulls: docs/result-files.md, collapse pictures)")
 
 
 def draw(res, fr, pic, cmap):
