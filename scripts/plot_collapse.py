@@ -200,7 +200,15 @@ class result:
                 self.walls = [float(self.x0[body].min()) - self.D / 2,
                               float(self.x0[body].max()) + self.D / 2]
         self.body = ~self.table
+        self.container = bool(len(self.walls))
+        grav = sc.get("gravity")
+        # None: not known (no readable scene); False: a scene without gravity
+        self.gravity = (None if not sc else isinstance(grav, dict) and
+                        (float(grav.get("g_m_s2", 0) or 0) > 0 or float(grav.get("N", 0) or 0) > 0))
         self.u_static, self.static_name = self.find_static()
+        if self.u_static is not None and not np.any(self.u_static[0]) and not np.any(self.u_static[1]):
+            self.u_static = None  # at rest at t = 0 (no gravity): nothing to subtract
+            self.gravity = False
 
     def find_static(self):
         """(ux, uy) of the static state under gravity: the snapshot at t = 0
@@ -379,10 +387,17 @@ def draw(res, fr, pic, cmap):
     span_x = fr.xlim[1] - fr.xlim[0]
     h_def = (fr.ylim_def[1] - fr.ylim_def[0]) / span_x
     h_ref = (fr.ylim_ref[1] - fr.ylim_ref[0]) / span_x
-    axes_w = 7.4  # inches of axes width (the colour bar beside)
-    fig, (ad, ar) = plt.subplots(2, 1, figsize=(10.0, min(14.0, axes_w * (h_def + h_ref) + 1.9)),
-                                 sharex=True, layout="constrained",
-                                 gridspec_kw={"height_ratios": [h_def, h_ref]})
+    wide = h_def + h_ref < 1.2
+    if wide:  # a wide section: the panels one above the other
+        axes_w = 7.4  # inches of axes width (the colour bar beside)
+        fig, (ad, ar) = plt.subplots(2, 1, figsize=(10.0, min(14.0, axes_w * (h_def + h_ref) + 1.9)),
+                                     sharex=True, layout="constrained",
+                                     gridspec_kw={"height_ratios": [h_def, h_ref]})
+    else:  # a tall one: side by side
+        axes_h = 8.0
+        axes_w = min(4.2, axes_h / max(h_def, h_ref))
+        fig, (ad, ar) = plt.subplots(1, 2, figsize=(2 * axes_w + 2.6, axes_h + 1.6),
+                                     layout="constrained")
     # marker sizes in points: a disc of diameter D, a broken-bond mark of D/3 (at least 2 pt)
     pt_per_m = 72 * axes_w / span_x
 
@@ -399,11 +414,14 @@ def draw(res, fr, pic, cmap):
     if res.table.any():
         discs(ad, res, x, y, res.table, facecolors="0.35", linewidths=0, zorder=2)
         handles.append(Line2D([], [], ls="", marker="o", color="0.35", label="table (rigid)"))
-    ad.legend(handles=handles, loc="upper right", fontsize=7)
+    if handles:
+        ad.legend(handles=handles, loc="upper right", fontsize=7)
+    ad.set_xlim(*fr.xlim)
     ad.set_ylim(*fr.ylim_def)
     ad.set_aspect("equal")
     ad.set_ylabel("y (m)")
-    ad.set_title("deformed: x0 + u, y0 + u (relative to the table)", fontsize=8, loc="left")
+    ad.set_title("deformed: x0 + u, y0 + u" + (" (relative to the table)" if res.container else "")
+                 if wide else "deformed:\nx0 + u, y0 + u", fontsize=8, loc="left")
 
     # reference configuration with the broken bonds at their reference midpoints
     handles = walls(ar, res, fr.ylim_ref)
@@ -427,23 +445,27 @@ def draw(res, fr, pic, cmap):
                 ar.scatter(mid[m, 0], mid[m, 1], s=s, c=c, lw=0, zorder=3)
                 handles.append(Line2D([], [], ls="", marker="o", ms=4, color=c,
                                       label=f"{label} ({int(m.sum())})"))
-    ar.legend(handles=handles, loc="upper right", fontsize=7)
+    if handles:
+        ar.legend(handles=handles, loc="upper right", fontsize=7)
     ar.set_xlim(*fr.xlim)
     ar.set_ylim(*fr.ylim_ref)
     ar.set_aspect("equal")
     ar.set_xlabel("x (m)")
     ar.set_ylabel("y0 (m)")
     ar.set_title("reference: x0, y0, the broken bonds at the midpoints of their two particles "
-                 "(the failure line)", fontsize=8, loc="left")
+                 "(the failure line)" if wide else "reference: x0, y0,\nbroken bonds at midpoints",
+                 fontsize=8, loc="left")
     note_text = wall_text(res, pic.k)
     if note_text:
         fig.supxlabel(note_text, fontsize=7)
 
     if res.u_static is not None:
         label = "|u - u_static| (m): displacement since the static state under gravity"
+    elif res.gravity is False:
+        label = "|u| (m): displacement (no gravity: no static stage)"
     else:
         label = "|u| (m), settlement under gravity included\n(no static state at t = 0 in the file)"
-    fig.colorbar(col, ax=[ad, ar], label=label, shrink=0.9, pad=0.02,
+    fig.colorbar(col, ax=[ad, ar], label=label, shrink=0.9 if wide else 0.6, pad=0.02,
                  extend="min" if isinstance(fr.norm, LogNorm) else "neither")
     fig.suptitle(pic.title, fontsize=10)
     fig.savefig(pic.png, dpi=120)
@@ -479,7 +501,7 @@ def main():
     ns = len(res.names)
     if ns == 0:
         fail(f"{path}: no complete snapshot to draw (/snapshots is empty or missing)")
-    if res.u_static is None:
+    if res.u_static is None and res.gravity is not False:
         note(f"{path}: no snapshot at t = 0 (the static state under gravity): colouring by |u|, "
              "the settlement under gravity included")
     scene = attr_text(res.f, "scene_name")

@@ -43,6 +43,8 @@ domain = [[0, 0], [6, 0], [6, 0.5], [0.5, 6], [0, 6]]
 name = "soil"
 [container]
 enabled = true
+[gravity]
+g_m_s2 = 9.81
 """
 settle = np.where(body, -0.01 * y0, 0.0)  # the settlement under gravity: static, not coloured
 SLIDE = 3.0  # m per stage: far more than D, so moved midpoints are far from the reference ones
