@@ -4,7 +4,8 @@
     scripts/plot_collapse.py RESULT_DIR [--snapshot K ...] [--all-stages] [--out DIR]
                              [--colour-scale log|linear]
 
-Each picture has two panels over the same x axis:
+Each picture has two panels on the same axes (one above the other; side by
+side for a section taller than wide):
 
   deformed  the particles at their deformed positions x0 + ux, y0 + uy
             (/particles/x0, y0; /snapshots/NNNNNN/ux, uy: relative to the
@@ -16,8 +17,9 @@ Each picture has two panels over the same x axis:
             the same difference at the collapse receiver). A file without a
             snapshot at t = 0 (no periodic snapshots, or a run restored part
             way) has no static state to subtract: the colour is then |u|,
-            settlement included, the colour bar says so and a note is printed.
-            The reference outline (geometry.domain) is drawn dashed.
+            settlement included, the colour bar says so and a note is printed
+            (a scene without gravity: |u|, no note). The reference outline
+            (geometry.domain) is drawn dashed.
   reference the particles at their reference positions x0, y0 (grey) with
             the broken bonds of that snapshot (/snapshots/NNNNNN/broken: int32
             [k][2] pairs of indices into the /particles order; absent or
@@ -33,9 +35,9 @@ particle touches it (centre within D/2 of it, the contact test of
 kernels/walls.cpp). A wall pushes and never pulls: the line at the bottom
 gives, for each side wall, the largest gap between it and the column of
 particles beside it in the snapshots up to this one (a snapshot every
-output.snapshot_dt_s: a lower bound). The soil leaving the back wall and
-striking it again is what cracks it along that wall and the table
-(docs/result-files.md, "Collapse pictures").
+output.snapshot_dt_s: a lower bound). The bands of broken bonds that start
+at the back wall of the centrifuge case form while the soil is off that wall
+(docs/result-files.md, "The bands along the container walls").
 
 One colour scale for all the pictures of one call (the stages, the final
 and --snapshot pictures alike), logarithmic by default over five decades
