@@ -6,6 +6,7 @@
 #include <string>
 
 #include "mpsquake/failure_solver.hpp"
+#include "mpsquake/sim/run_estimate.hpp"
 #include "mpsquake/sim/simulation.hpp"
 #include "run_internal.hpp"
 
@@ -68,6 +69,8 @@ run_result run_scene(const scene& sc, const run_options& opt) {
   so.progress = opt.progress;
   so.progress_interval = opt.progress_interval;
   so.unchecked_dt_scale = opt.unchecked_dt_scale;
+  so.check_limits = opt.check_limits;
+  if (opt.check_limits) check_fits(estimate_run(sc), sc, machine_limits(opt.out));
   simulation s(sc, so);
   if (!opt.out.empty()) s.attach_output(opt.out);
   s.run();

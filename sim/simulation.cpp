@@ -17,6 +17,7 @@
 
 #include "mpsquake/diagnostics.hpp"
 #include "mpsquake/failure_solver.hpp"
+#include "mpsquake/sim/run_estimate.hpp"
 #include "mpsquake/solver.hpp"
 #include "run_internal.hpp"
 #include "simulation_impl.hpp"
@@ -60,6 +61,10 @@ struct typed_impl final : simulation::impl {
 
   typed_impl(const scene& s, const simulation_options& o) : impl(s, o), m(model_of(st)) {
     const auto t_setup = clock_type::now();
+    // what the run will cost, before anything is built
+    const run_estimate guess = estimate_run(sc);
+    if (opt.progress) std::fprintf(stderr, "mpsquake run: %s: %s\n", sc.name.c_str(), guess.describe().c_str());
+    if (opt.check_limits) check_fits(guess, sc, machine_limits({}));
     if (opt.host) {
       ex = opt.host;
     } else {
@@ -77,7 +82,13 @@ struct typed_impl final : simulation::impl {
     receiver_history& rh = res.receivers;
     for (std::size_t r = 0; r < sc.receivers.size(); ++r) {
       const receiver_spec& rs = sc.receivers[r];
-      const std::int32_t pid = nearest_surface_particle(m, rs.x, rs.y);
+      std::int32_t pid = -1;
+      try {
+        pid = nearest_surface_particle(m, rs.x, rs.y);
+      } catch (const std::invalid_argument& e) {  // name the file and the key
+        throw scene_error((sc.path.empty() ? sc.name : sc.path.string()) + ": receivers[" +
+                          std::to_string(r) + "] '" + rs.name + "': " + e.what());
+      }
       const std::size_t i = std::size_t(m.index_of_id[std::size_t(pid)]);
       rh.names.push_back(rs.name);
       rh.at.push_back({m.x0[i], m.y0[i]});
@@ -135,6 +146,10 @@ struct typed_impl final : simulation::impl {
                    res.boundary_particles, res.damped ? "on" : "off", res.limit.report().c_str(),
                    res.dt, res.dt / res.limit.dt_limit, res.limit.dt_limit, total, sc.duration,
                    res.setup_seconds, res.lattice_seconds, res.dt_seconds);
+    run_estimate e = estimate_run(sc, res.dt);
+    e.particles = double(res.particles);
+    e.particle_steps = e.steps * e.particles;
+    std::fprintf(stderr, "  %s\n", e.describe().c_str());
   }
 
   void attach_output(const std::filesystem::path& dir) override {
@@ -383,7 +398,10 @@ struct typed_impl final : simulation::impl {
     while (next_stage < stage_step.size() && stage_step[next_stage] == n) stage_report(n);
     const bool sample = n % per_sample == 0;
     const bool stage_snap = !res.collapse.snapshot.empty() && res.collapse.t_end.back() == double(n) * dt;
-    if (snap_every && n % snap_every == 0 && !stage_snap) snapshot(double(n) * dt);
+    // the static state under gravity (t = 0) is always a snapshot: pictures and
+    // users measure displacements from it (docs/result-files.md)
+    const bool static_snap = n == 0 && failure && sc.gravity.g > 0;
+    if (((snap_every && n % snap_every == 0) || static_snap) && !stage_snap) snapshot(double(n) * dt);
     if (n == total && !sample) {
       end_run(false);
       return false;

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <sstream>
 #include <span>
 #include <stdexcept>
 #include <utility>
@@ -76,7 +77,28 @@ struct elastic_stepper {
     sol = std::make_unique<elastic_solver<Real>>(m, res.dt, res.limit, ex, so, std::move(bounds));
     return std::max(per_sample, 1);
   }
-  void step() { sol->step(); }
+  // Every check_interval steps the state must be finite (the stepper with
+  // failure checks the same in failure_solver::check_state): a blow-up stops
+  // the run with the particle and the time instead of running on in NaN.
+  static constexpr std::size_t check_interval = 64;
+  void step() {
+    sol->step();
+    if (sol->steps() % check_interval == 0) check_finite();
+  }
+  void check_finite() const {
+    const auto s = m.state();
+    for (std::size_t i = 0; i < m.n; ++i) {
+      if (std::isfinite(double(s.ux[i])) && std::isfinite(double(s.uy[i])) &&
+          std::isfinite(double(s.th[i])) && std::isfinite(double(m.vx[i])) &&
+          std::isfinite(double(m.vy[i])))
+        continue;
+      std::ostringstream o;
+      o << "the state is no longer finite at step " << sol->steps() << " (t = " << sol->time()
+        << " s): particle " << m.id[i] << " at (" << m.x0[i] << ", " << m.y0[i]
+        << "); the time step " << sol->dt() << " s or the input may be too large (run.dt_factor)";
+      throw instability_error(o.str());
+    }
+  }
   double solver_time() const { return sol->time(); }
   std::size_t solver_steps() const { return sol->steps(); }
   stepper_counts counts() const { return {}; }

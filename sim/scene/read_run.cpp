@@ -1,5 +1,8 @@
 // sim/scene/read_run.cpp: [[receivers]] (the points recorded), [run] (how
 // long, what fraction of the stable step) and [output] (how often).
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <set>
 
 #include "sections.hpp"
@@ -19,6 +22,20 @@ std::string shown(const std::string& name) {
       o += ch;
   }
   return o;
+}
+
+/// The distance from p to the polygon's edges.
+double distance_to_edges(const polygon& poly, point2 p) {
+  double best = std::numeric_limits<double>::infinity();
+  const std::size_t nv = poly.vertices.size();
+  for (std::size_t k = 0; k < nv; ++k) {
+    const point2 a = poly.vertices[k], b = poly.vertices[(k + 1) % nv];
+    const double ex = b.x - a.x, ey = b.y - a.y, len2 = ex * ex + ey * ey;
+    double t = len2 > 0 ? ((p.x - a.x) * ex + (p.y - a.y) * ey) / len2 : 0;
+    t = std::clamp(t, 0.0, 1.0);
+    best = std::min(best, std::hypot(p.x - (a.x + t * ex), p.y - (a.y + t * ey)));
+  }
+  return best;
 }
 
 }  // namespace
@@ -45,6 +62,15 @@ void read_receivers(const table_in& root, scene& sc) {
     if (!s.domain.contains({rs.x, rs.y}))
       r.bad("x", "a receiver inside the domain or on its boundary",
             in_quotes(rs.name) + " at (" + num(rs.x) + ", " + num(rs.y) + ")");
+    // a receiver records the surface particle nearest to it: one farther
+    // than 2 re from every edge would find none (checked again, with the
+    // particles, when the lattice is built)
+    const double reach = 2 * s.re_over_D * s.D;
+    if (const double d = distance_to_edges(s.domain, {rs.x, rs.y}); d > reach)
+      r.bad("x", "a receiver on the surface: within 2 re = " + num(reach) +
+                     " m of the domain's boundary (it records the nearest surface particle)",
+            in_quotes(rs.name) + " at (" + num(rs.x) + ", " + num(rs.y) + "), " + num(d) +
+                " m inside");
     sc.receivers.push_back(std::move(rs));
   }
 }
@@ -73,6 +99,13 @@ void read_output(const table_in& root, scene& sc) {
   if (!(sc.snapshot_dt >= 0 && sc.snapshot_dt <= sc.duration))
     out.bad("snapshot_dt_s",
             "a snapshot interval 0 <= dt <= run.duration_s = " + num(sc.duration) + " s (0: none)",
+            num(sc.snapshot_dt));
+  // a snapshot holds every particle's fields: more often than the receivers
+  // are sampled it is a snapshot every few steps (hundreds of MB), never meant
+  if (sc.snapshot_dt > 0 && sc.snapshot_dt < sc.sample_dt * (1 - 1e-9))
+    out.bad("snapshot_dt_s",
+            "a snapshot interval at least output.sample_dt_s = " + num(sc.sample_dt) +
+                " s (0: none)",
             num(sc.snapshot_dt));
 }
 

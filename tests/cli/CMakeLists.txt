@@ -3,6 +3,11 @@ if(TARGET mpsquake)
   add_test(NAME cli_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:mpsquake>
                                 ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli_run PROPERTIES LABELS unit TIMEOUT 300)
+  # refusals before work: absurd sizes, deep receivers, bad AT2 headers, and
+  # SIGTERM in the static stage (tests/cli/test_refusals.sh)
+  add_test(NAME cli_refusals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_refusals.sh
+                                     $<TARGET_FILE:mpsquake> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli_refusals PROPERTIES LABELS unit TIMEOUT 300)
 endif()
 
 # The shipped cases (wave slope D = 4 m, centrifuge D = 2 m, 1-D column)

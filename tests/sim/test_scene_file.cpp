@@ -704,6 +704,12 @@ TEST_CASE("receivers: inside the body, unique names", "[scene][validate]") {
                {"receivers[0]", "got \"top\" at (21, 5)"});
   const std::string two = mini + "\n[[receivers]]\nname = \"top\"\nx = 5\ny = 10\n";
   expect_error(two, {"receivers[1].name: expected a receiver name not used before, got \"top\""});
+  // deep inside the body there is no surface particle to record: refused at
+  // once (5 m from every edge, 2 re = 4.2 m), naming the key; 4 m in is kept
+  expect_error(edit(mini, "x = 10\ny = 10", "x = 10\ny = 5"),
+               {"receivers[0].x: expected a receiver on the surface: within 2 re = 4.2 m",
+                "got \"top\" at (10, 5), 5 m inside"});
+  CHECK_NOTHROW(parse_scene(edit(mini, "x = 10\ny = 10", "x = 10\ny = 6"), "t.toml"));
   // on the boundary (the surface) is inside, as for polygon::contains
   const scene sc = parse_scene(edit(mini, "x = 10\ny = 10", "x = 20\ny = 10"), "t.toml");
   CHECK(sc.receivers[0].x == 20);
@@ -727,6 +733,8 @@ TEST_CASE("run and output: duration, dt_factor, intervals", "[scene][validate]")
                {"output.sample_dt_s", "got 5"});
   expect_error(edit(mini, "sample_dt_s = 0.01", "sample_dt_s = 0.01\nsnapshot_dt_s = -1"),
                {"output.snapshot_dt_s", "got -1"});
+  expect_error(edit(mini, "sample_dt_s = 0.01", "sample_dt_s = 0.01\nsnapshot_dt_s = 0.001"),
+               {"output.snapshot_dt_s", "at least output.sample_dt_s", "got 0.001"});
   expect_error(edit(mini, "name = \"mini\"", "name = \"a b\""),
                {"name: expected a name of letters, digits", "got \"a b\""});
 }

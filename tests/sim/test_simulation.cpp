@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "mpsquake/sim/run.hpp"
+#include "mpsquake/sim/run_estimate.hpp"
 #include "mpsquake/sim/scene.hpp"
 #include "mpsquake/sim/simulation.hpp"
 
@@ -139,4 +141,52 @@ TEST_CASE("simulation: request_stop and the stop flag end a run", "[simulation]"
     CHECK(s.steps() == 0);
     CHECK(s.receivers().t.empty());
   }
+}
+
+TEST_CASE("simulation: an elastic state that stops being finite ends the run, naming the particle",
+          "[simulation][instability]") {
+  scene sc = wave_slope_small();
+  // an input no scene file accepts (amplitudes are capped at 100 m/s2): the
+  // base velocity overflows within a few steps
+  sc.input_x = make_ricker(1e306, 4.0, 0.25);
+  simulation s(sc, {});
+  s.run();
+  INFO(s.unstable());
+  CHECK(s.over());
+  CHECK_FALSE(s.completed());
+  CHECK(s.unstable().find("no longer finite") != std::string::npos);
+  CHECK(s.unstable().find("particle") != std::string::npos);
+  CHECK(s.steps() < s.total_steps());
+}
+
+TEST_CASE("simulation: a scene that cannot fit is refused before anything is built",
+          "[simulation][limits]") {
+  // 2.7e7 particles at D = 0.1 m (about 43 GB): refused from the scene alone
+  scene big = load_scene(case_file("wave-slope.toml"), std::vector<std::string>{"lattice.D=0.1"});
+  const auto t0 = std::chrono::steady_clock::now();
+  simulation_options o;
+  run_limits lim;
+  lim.memory_bytes = 16e9;
+  CHECK_THROWS_WITH(check_fits(estimate_run(big), big, lim),
+                    Catch::Contains("lattice.D") && Catch::Contains("particles") && Catch::Contains("GB"));
+  // a duration of 1e9 s: too many steps
+  scene longrun = load_scene(case_file("wave-slope.toml"), std::vector<std::string>{"run.duration_s=1e9"});
+  CHECK_THROWS_WITH(check_fits(estimate_run(longrun), longrun, run_limits{}),
+                    Catch::Contains("run.duration_s") && Catch::Contains("steps"));
+  // a receiver interval of 1e-9 s sets the step: named
+  scene fine = load_scene(case_file("wave-slope.toml"), std::vector<std::string>{"output.sample_dt_s=1e-9"});
+  CHECK_THROWS_WITH(check_fits(estimate_run(fine), fine, run_limits{}), Catch::Contains("output.sample_dt_s"));
+  // and the simulation object refuses them itself, in well under a second
+  CHECK_THROWS_AS(simulation(longrun, o), scene_error);
+  CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 1.0);
+  // the shipped case fits, and the estimate bounds what the solver does
+  scene ws = wave_slope_small();
+  const run_estimate guess = estimate_run(ws);
+  CHECK_NOTHROW(check_fits(guess, ws, run_limits{}));
+  simulation s(ws, o);
+  CHECK(guess.steps >= double(s.total_steps()));
+  CHECK(guess.steps <= 4.0 * double(s.total_steps()));
+  CHECK(std::abs(guess.particles / double(s.particles().n) - 1) < 0.05);
+  const run_estimate exact = estimate_run(ws, s.dt());
+  CHECK(std::abs(exact.steps - double(s.total_steps())) <= 1);
 }

@@ -32,6 +32,10 @@ struct run_options {
   /// Scenes with failure only, for testing the instability handling: the
   /// time step is multiplied by this after the stable-step check (1: off).
   double unchecked_dt_scale = 1.0;
+  /// Refuse a scene that does not fit before building it: memory, steps, and
+  /// the size of its results against the free space at `out`
+  /// (mpsquake/sim/run_estimate.hpp).
+  bool check_limits = true;
 };
 
 struct receiver_history {

@@ -58,6 +58,10 @@ struct simulation_options {
   /// Scenes with failure only, for testing the instability handling: the
   /// time step is multiplied by this after the stable-step check (1: off).
   double unchecked_dt_scale = 1.0;
+  /// Refuse, before building anything, a scene whose estimated memory or
+  /// step count does not fit (mpsquake/sim/run_estimate.hpp, machine_limits):
+  /// a scene_error with the estimate and the key that drives it.
+  bool check_limits = true;
 };
 
 /// Read views of the particle state, in storage order (which a scene with
