@@ -51,6 +51,22 @@ std::span<const isa> available_isas() noexcept {
   return {list.v.data(), list.n};
 }
 
+namespace {
+constexpr isa all_isas[] = {isa::scalar, isa::sse2, isa::avx2, isa::avx512};
+
+// The cap MPSQUAKE_ISA names, if it is set to the name of a set.
+const isa* env_cap() noexcept {
+  static const isa* cap = []() -> const isa* {
+    const char* env = std::getenv("MPSQUAKE_ISA");
+    if (env)
+      for (const isa& i : all_isas)
+        if (std::string_view(env) == isa_name(i)) return &i;
+    return nullptr;
+  }();
+  return cap;
+}
+}  // namespace
+
 // The widest set, capped by the environment variable MPSQUAKE_ISA (scalar,
 // sse2, avx2, avx512) so that a whole program or test suite can be run on a
 // narrower path without rebuilding.
@@ -58,8 +74,7 @@ isa best_isa() noexcept {
   static const isa best = [] {
     isa b = available_isas().back();
     if (const char* env = std::getenv("MPSQUAKE_ISA")) {
-      for (isa i : {isa::scalar, isa::sse2, isa::avx2, isa::avx512})
-        if (std::string_view(env) == isa_name(i) && isa_available(i)) return i;
+      if (const isa* c = env_cap(); c && isa_available(*c)) return *c;
       std::fprintf(stderr, "mpsquake: MPSQUAKE_ISA='%s' is not an available instruction set; using %s\n",
                    env, std::string(isa_name(b)).c_str());
     }
@@ -68,13 +83,20 @@ isa best_isa() noexcept {
   return best;
 }
 
+// A set asked for by name is refused above the cap MPSQUAKE_ISA sets (the
+// variable is a cap for the whole program, not a default).
 isa parse_isa(std::string_view s) {
   if (s == "best") return best_isa();
-  for (isa i : {isa::scalar, isa::sse2, isa::avx2, isa::avx512}) {
+  for (isa i : all_isas) {
     if (s == isa_name(i)) {
       if (!isa_available(i))
         throw std::invalid_argument("instruction set '" + std::string(s) +
                                     "' is not available on this CPU or in this build");
+      if (const isa* c = env_cap(); c && i > *c)
+        throw std::invalid_argument("instruction set '" + std::string(s) +
+                                    "' is above the cap MPSQUAKE_ISA=" + std::string(isa_name(*c)) +
+                                    " (ask for " + std::string(isa_name(*c)) +
+                                    " or narrower, or unset MPSQUAKE_ISA)");
       return i;
     }
   }

@@ -33,4 +33,5 @@ find_package(CLI11 REQUIRED)
 add_executable(mpsquake main.cpp)
 mpsquake_target_defaults(mpsquake)
 target_link_libraries(mpsquake PRIVATE mpsquake_sim CLI11::CLI11)
-target_compile_definitions(mpsquake PRIVATE MPSQUAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(mpsquake PRIVATE MPSQUAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           MPSQUAKE_VERSION="${PROJECT_VERSION}" MPSQUAKE_REVISION="${MPSQUAKE_REVISION}")

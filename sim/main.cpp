@@ -6,11 +6,13 @@
 //       Ctrl-C or SIGTERM stops after the current step and leaves valid files.
 //
 //   mpsquake waves [--threads N] [--precision double|float] [--isa NAME] [--ppw N]...
-//       the default elastic job: standing P and S waves in a periodic block of
+//       the elastic wave check: standing P and S waves in a periodic block of
 //       the wave-slope case's soft ground; prints the observed wave speeds
 //       against sqrt((lambda+2mu)/rho) and sqrt(mu/rho).
 //   mpsquake info
 //       build and CPU: instruction sets, threads.
+//   mpsquake [--help | --version]
+//       without a subcommand: the help.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
@@ -24,6 +26,12 @@
 #include "mpsquake/sim/run.hpp"
 #include "mpsquake/sim/verification.hpp"
 
+#ifndef MPSQUAKE_VERSION
+#define MPSQUAKE_VERSION "unknown"
+#endif
+#ifndef MPSQUAKE_REVISION
+#define MPSQUAKE_REVISION "unknown"
+#endif
 #ifndef MPSQUAKE_SOURCE_DIR
 #define MPSQUAKE_SOURCE_DIR ""
 #endif
@@ -48,6 +56,15 @@ std::filesystem::path plot_script(const char* argv0, const char* name = "plot_re
   for (const auto& p : c)
     if (fs::exists(p)) return p;
   return {};
+}
+
+// --threads above the cores: one line of warning (the results do not depend on
+// the thread count, only the speed does).
+void check_threads(unsigned threads) {
+  const int cores = tbb::info::default_concurrency();
+  if (cores > 0 && threads > unsigned(cores))
+    std::fprintf(stderr, "mpsquake: warning: --threads %u is more than the %d cores available; "
+                 "the run is oversubscribed (same results, slower)\n", threads, cores);
 }
 
 int run_file(const std::string& file, const std::string& out, const std::vector<std::string>& sets,
@@ -146,13 +163,15 @@ int run_waves(unsigned threads, const std::string& precision, const std::string&
 int main(int argc, char** argv) {
   CLI::App app{"mpsquake: MPS earthquake response and collapse of ground"};
   app.require_subcommand(0, 1);
+  app.set_version_flag("--version", "mpsquake " MPSQUAKE_VERSION " (revision " MPSQUAKE_REVISION ")");
+  constexpr unsigned max_threads = 1024;  // above it, refused: not a thread count of any machine
   unsigned threads = 0;
   std::string precision = "double", isa_s = "best";
   std::vector<int> ppws{10, 20, 40, 80};
   double re_over_D = 2.1;
-  auto* waves = app.add_subcommand("waves", "observed P- and S-wave speeds against theory (default)");
+  auto* waves = app.add_subcommand("waves", "observed P- and S-wave speeds against theory");
   for (auto* c : {waves}) {
-    c->add_option("--threads", threads, "worker threads (0: all cores)");
+    c->add_option("--threads", threads, "worker threads (0: all cores)")->check(CLI::Range(0u, max_threads));
     c->add_option("--precision", precision, "float or double")->check(CLI::IsMember({"float", "double"}));
     c->add_option("--isa", isa_s, "kernels: best, scalar, sse2, avx2, avx512");
     c->add_option("--ppw", ppws, "particles per wavelength to run");
@@ -166,11 +185,16 @@ int main(int argc, char** argv) {
   run->add_option("scene", scene_file, "scene file (TOML)")->required();
   run->add_option("--out", out_dir, "result directory")->required();
   run->add_option("--set", sets, "override a scene value: key=value (dotted TOML path)");
-  run->add_option("--threads", threads, "worker threads (0: all cores)");
+  run->add_option("--threads", threads, "worker threads (0: all cores)")->check(CLI::Range(0u, max_threads));
   run->add_option("--isa", isa_s, "kernels: best, scalar, sse2, avx2, avx512");
   run->add_flag("--no-plots", no_plots, "do not write PNG plots");
   run->add_flag("--quiet", quiet, "no progress lines");
   CLI11_PARSE(app, argc, argv);
+  if (!*run && !*info && !*waves) {  // no subcommand: the help, not a run
+    std::printf("%s", app.help().c_str());
+    return 0;
+  }
+  check_threads(threads);
   try {
     if (*run) return run_file(scene_file, out_dir, sets, threads, isa_s, !no_plots, quiet, argv[0]);
     if (*info) {

@@ -3,6 +3,10 @@ if(TARGET mpsquake)
   add_test(NAME cli_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:mpsquake>
                                 ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli_run PROPERTIES LABELS unit TIMEOUT 300)
+  # --version, the help without arguments, --threads, the MPSQUAKE_ISA cap
+  add_test(NAME cli_options COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_options.sh
+                                    $<TARGET_FILE:mpsquake> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli_options PROPERTIES LABELS unit TIMEOUT 300)
 endif()
 
 # The shipped cases (wave slope D = 4 m, centrifuge D = 2 m, 1-D column)
