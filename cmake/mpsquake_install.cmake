@@ -13,6 +13,8 @@ install(TARGETS ${_targets} EXPORT mpsquakeTargets
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/mpsquake DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 if(TARGET mpsquake)
   install(TARGETS mpsquake RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # the plot scripts the program calls, where it looks for them (sim/CMakeLists.txt)
+  install(PROGRAMS ${MPSQUAKE_PLOT_SCRIPTS} DESTINATION ${MPSQUAKE_SCRIPTS_DIR})
 endif()
 install(EXPORT mpsquakeTargets NAMESPACE mpsquake:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mpsquake)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/mpsquakeConfig.cmake.in

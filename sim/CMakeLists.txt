@@ -33,5 +33,24 @@ find_package(CLI11 REQUIRED)
 add_executable(mpsquake main.cpp)
 mpsquake_target_defaults(mpsquake)
 target_link_libraries(mpsquake PRIVATE mpsquake_sim CLI11::CLI11)
-target_compile_definitions(mpsquake PRIVATE MPSQUAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                           MPSQUAKE_VERSION="${PROJECT_VERSION}" MPSQUAKE_REVISION="${MPSQUAKE_REVISION}")
+target_compile_definitions(mpsquake PRIVATE MPSQUAKE_VERSION="${PROJECT_VERSION}"
+                           MPSQUAKE_REVISION="${MPSQUAKE_REVISION}")
+# The program finds its plot scripts by a path relative to its own folder
+# (MPSQUAKE_SCRIPTS_FROM_BIN, by default ../share/mpsquake/scripts): installed
+# (cmake/mpsquake_install.cmake), and so after the prefix is moved, or in the
+# build tree, where that folder holds links to the sources' scripts (edits
+# take effect without a build).
+include(GNUInstallDirs)
+set(MPSQUAKE_PLOT_SCRIPTS ${PROJECT_SOURCE_DIR}/scripts/plot_receivers.py
+    ${PROJECT_SOURCE_DIR}/scripts/plot_collapse.py CACHE INTERNAL "plot scripts the program calls")
+set(MPSQUAKE_SCRIPTS_DIR ${CMAKE_INSTALL_DATADIR}/mpsquake/scripts CACHE INTERNAL "installed plot scripts")
+file(RELATIVE_PATH MPSQUAKE_SCRIPTS_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_PREFIX}/${MPSQUAKE_SCRIPTS_DIR})
+target_compile_definitions(mpsquake PRIVATE MPSQUAKE_SCRIPTS_FROM_BIN="${MPSQUAKE_SCRIPTS_FROM_BIN}")
+set(_scripts_dir $<TARGET_FILE_DIR:mpsquake>/${MPSQUAKE_SCRIPTS_FROM_BIN})
+add_custom_command(TARGET mpsquake POST_BUILD COMMAND ${CMAKE_COMMAND} -E make_directory ${_scripts_dir})
+foreach(_script IN LISTS MPSQUAKE_PLOT_SCRIPTS)
+  get_filename_component(_name ${_script} NAME)
+  add_custom_command(TARGET mpsquake POST_BUILD
+                     COMMAND ${CMAKE_COMMAND} -E create_symlink ${_script} ${_scripts_dir}/${_name})
+endforeach()

@@ -32,8 +32,8 @@
 #ifndef MPSQUAKE_REVISION
 #define MPSQUAKE_REVISION "unknown"
 #endif
-#ifndef MPSQUAKE_SOURCE_DIR
-#define MPSQUAKE_SOURCE_DIR ""
+#ifndef MPSQUAKE_SCRIPTS_FROM_BIN
+#define MPSQUAKE_SCRIPTS_FROM_BIN "../share/mpsquake/scripts"
 #endif
 
 using namespace mpsquake;
@@ -45,17 +45,18 @@ extern "C" void on_signal(int sig) {
   std::signal(sig, SIG_DFL);  // a second signal ends the program at once
 }
 
-// scripts/<name> next to the sources, or installed beside the program
+// The plot scripts, found relative to the program: <prefix>/bin/mpsquake
+// finds <prefix>/share/mpsquake/scripts/<name> (installed, also after the
+// prefix is moved); build/<preset>/sim/mpsquake finds the same path in its
+// build tree, which links to the sources' scripts/ (sim/CMakeLists.txt).
 std::filesystem::path plot_script(const char* argv0, const char* name = "plot_receivers.py") {
   namespace fs = std::filesystem;
-  std::vector<fs::path> c;
-  if (*MPSQUAKE_SOURCE_DIR) c.push_back(fs::path(MPSQUAKE_SOURCE_DIR) / "scripts" / name);
   std::error_code ec;
-  const fs::path exe = fs::canonical(fs::path(argv0), ec);
-  if (!ec) c.push_back(exe.parent_path().parent_path() / "share/mpsquake" / name);
-  for (const auto& p : c)
-    if (fs::exists(p)) return p;
-  return {};
+  fs::path exe = fs::canonical("/proc/self/exe", ec);
+  if (ec) exe = fs::canonical(fs::path(argv0), ec);
+  if (ec) return {};
+  const fs::path p = exe.parent_path() / MPSQUAKE_SCRIPTS_FROM_BIN / name;
+  return fs::exists(p) ? p : fs::path{};
 }
 
 // --threads above the cores: one line of warning (the results do not depend on
@@ -98,7 +99,8 @@ int run_file(const std::string& file, const std::string& out, const std::vector<
   if (plots) {
     const auto script = plot_script(argv0);
     if (script.empty() || !std::filesystem::exists("/usr/bin/python3")) {
-      std::fprintf(stderr, "mpsquake: no plots (plot_receivers.py or /usr/bin/python3 not found)\n");
+      std::fprintf(stderr, "mpsquake: no plots (share/mpsquake/scripts/plot_receivers.py beside the "
+                   "program, or /usr/bin/python3, not found)\n");
     } else {
       const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + out + "'";
       if (std::system(cmd.c_str()) != 0)
