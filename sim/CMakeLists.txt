@@ -13,10 +13,14 @@ add_library(mpsquake_sim solver.cpp failure_solver.cpp failure_step.cpp verifica
             output.cpp xdmf.cpp run.cpp scene_body.cpp simulation.cpp simulation_state.cpp)
 add_library(mpsquake::sim ALIAS mpsquake_sim)
 mpsquake_target_defaults(mpsquake_sim)
+# HDF5 through its imported target: the installed package then names
+# hdf5::hdf5 (found again by mpsquakeConfig.cmake) instead of the absolute
+# paths of libhdf5 and what it links (libcurl, libcrypto, ...).
+if(NOT TARGET hdf5::hdf5)
+  message(FATAL_ERROR "FindHDF5 did not define the imported target hdf5::hdf5")
+endif()
 target_link_libraries(mpsquake_sim PUBLIC mpsquake_kernels
-                      PRIVATE tomlplusplus::tomlplusplus ${HDF5_C_LIBRARIES})
-target_include_directories(mpsquake_sim SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
-target_compile_definitions(mpsquake_sim PRIVATE ${HDF5_C_DEFINITIONS})
+                      PRIVATE tomlplusplus::tomlplusplus hdf5::hdf5)
 set_target_properties(mpsquake_sim PROPERTIES EXPORT_NAME sim)
 # the code revision recorded in result files (at configure time)
 find_package(Git QUIET)

@@ -5,6 +5,13 @@ if(MPSQUAKE_INSTALL)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.sh find_package ${PROJECT_BINARY_DIR}
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fp)
   set_tests_properties(package_find_package PROPERTIES LABELS "package" TIMEOUT 600)
+  # installed, moved elsewhere, then used: consumers and the program (plots)
+  if(TARGET mpsquake)
+    add_test(NAME package_relocate
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/relocate.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                     ${CMAKE_CURRENT_BINARY_DIR}/relocate)
+    set_tests_properties(package_relocate PROPERTIES LABELS "package" TIMEOUT 600)
+  endif()
 endif()
 add_test(NAME package_add_subdirectory
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.sh add_subdirectory ${PROJECT_BINARY_DIR}
