@@ -1,9 +1,15 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages mpsquake needs, only those missing.
+#   deps.sh           everything: the program, the tests, the benchmarks
+#   deps.sh program   the mpsquake program and its plots only (scripts/main-job.sh)
 set -euo pipefail
-pkgs=(g++ cmake make libtbb-dev libeigen3-dev libxsimd-dev libhdf5-dev catch2 libbenchmark-dev
+# the program: compiler, build, libraries, and the plot scripts' Python modules
+pkgs=(g++ cmake make libtbb-dev libeigen3-dev libxsimd-dev libhdf5-dev
       libtomlplusplus-dev libcli11-dev python3-numpy python3-matplotlib python3-h5py)
-pkgs+=(calculix-ccx)  # bench/calculix: the CalculiX reference of wave-slope, tests/calculix
+if [[ ${1:-all} != program ]]; then
+  pkgs+=(catch2 libbenchmark-dev)  # tests/, bench/
+  pkgs+=(calculix-ccx)  # bench/calculix: the CalculiX reference of wave-slope, tests/calculix
+fi
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds the mpsquake program (release preset; the
-# program alone, not the tests and benchmarks) and runs the main job on its
-# default scene: the wave-slope case (shared/cases/wave-slope.md) at
+# Installs what is missing for the program (not the test and benchmark
+# packages), builds the mpsquake program alone (release preset, configured
+# without the tests, benchmarks and examples: `cmake --preset release` or
+# scripts/test-all.sh turns them on again) and runs the main job on its
+# default scene: the wave-slope case (cases/wave-slope.toml) at
 # D = 4 m (D = 2 m is the reference: pass --set lattice.D=2). Results and
 # plots go to results/wave-slope-D<D>/ for the D actually used
 # (results/wave-slope-D4/ by default, results/wave-slope-D2/ with
@@ -41,8 +43,9 @@ if ((!out_given)); then
   args+=(--out "results/wave-slope-D${Dname}")
 fi
 
-bash scripts/deps.sh
-cmake --preset release >/dev/null
+bash scripts/deps.sh program
+cmake --preset release -DMPSQUAKE_BUILD_TESTS=OFF -DMPSQUAKE_BUILD_BENCH=OFF \
+      -DMPSQUAKE_BUILD_EXAMPLES=OFF >/dev/null
 cmake --build --preset release --target mpsquake
 ./build/release/sim/mpsquake info
 ./build/release/sim/mpsquake run cases/wave-slope.toml "${args[@]}" "$@"
