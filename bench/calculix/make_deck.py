@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """Write a CalculiX (ccx 2.20) input deck of the wave-slope scene.
 
-The scene is /work/shared/cases/wave-slope.md in the variant of
-tests/data/refs/README.md: Rayleigh damping h = 5 % in all three layers
+The scene is the shared case wave-slope (cases/wave-slope.toml) in the
+variant of tests/data/refs/README.md (cases/wave-slope-uniform5.toml): Rayleigh damping h = 5 % in all three layers
 (CalculiX's Rayleigh damping is one global pair ALPHA, BETA, so the
 layer-wise 7/3/3 % case cannot be expressed). Plane strain, SI units, unit
 thickness.

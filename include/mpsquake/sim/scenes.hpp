@@ -17,7 +17,7 @@ lattice_spec wave_slope_spec(double D = 2, double re_over_D = 2.1);
 
 /// The whole wave-slope case as a scene: the lattice above with the damping
 /// of Table 1 (7 / 3 / 3 %; `uniform_h` >= 0 puts that ratio in all three
-/// layers, e.g. 0.05 for the FEM reference of shared/refs), f1 = 2 Hz,
+/// layers, e.g. 0.05 for the FEM references of tests/data/refs), f1 = 2 Hz,
 /// f2 = 8 Hz, viscous base over rock with 2E Ricker input (A = 1 m/s2,
 /// fc = 4 Hz, t0 = 0.5 s) in x and y, the five receivers, 3.0 s sampled
 /// every 0.005 s. The same as cases/wave-slope.toml.
