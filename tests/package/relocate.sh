@@ -6,7 +6,8 @@
 #     machine, not baked in);
 #  2. move the prefix to another folder (another depth too);
 #  3. build tests/package/consumer (the kernels, and the simulation layer with
-#     its HDF5 and toml++ links) against the moved prefix and run both;
+#     its HDF5 and toml++ links; C++ only, and with C enabled) against the
+#     moved prefix and run them;
 #  4. run the moved `mpsquake`, called through PATH from another folder, on a
 #     small scene: it finds its plot scripts and writes receivers.png (that
 #     check is skipped, saying why, if /usr/bin/python3 has no matplotlib).
@@ -50,6 +51,13 @@ grep -qF "mpsquake_DIR:PATH=$moved/" "$work/build/CMakeCache.txt" \
 cmake --build "$work/build" -j2 > "$work/build.log" 2>&1 || { tail -30 "$work/build.log"; fail "building the consumer"; }
 "$work/build/consumer"
 (cd "$work" && "$work/build/consumer_sim" "$src/cases/column-1d.toml" "$work/sim-out")
+# the same with C enabled: the package finds HDF5 through FindHDF5 then
+cmake -S "$src/tests/package/consumer" -B "$work/build-c" -DCMAKE_BUILD_TYPE=Release -DENABLE_C=ON \
+      -DUSE_FIND_PACKAGE=ON -DUSE_SIM=ON -DCMAKE_PREFIX_PATH="$moved" > "$work/configure-c.log" 2>&1 \
+  || { cat "$work/configure-c.log"; fail "configuring the consumer with C enabled"; }
+cmake --build "$work/build-c" -j2 --target consumer_sim > "$work/build-c.log" 2>&1 \
+  || { tail -30 "$work/build-c.log"; fail "building the consumer with C enabled"; }
+(cd "$work" && "$work/build-c/consumer_sim" "$src/cases/column-1d.toml" "$work/sim-out-c")
 echo "ok: consumers built and run against the moved prefix"
 
 # 4. the moved program, through PATH, from another folder
