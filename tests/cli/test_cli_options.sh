@@ -15,13 +15,15 @@ loud=(run "$SRC/cases/column-1d.toml" --set lattice.D=4 --set run.duration_s=0.0
 tiny=("${loud[@]}" --quiet)
 
 # 1. --version: one line, the version and the revision, exit 0
-"$EXE" --version > "$TMP/v.log" 2>&1 || { cat "$TMP/v.log"; fail "--version exit $?"; }
+rc=0; "$EXE" --version > "$TMP/v.log" 2>&1 || rc=$?
+[[ $rc -eq 0 ]] || { cat "$TMP/v.log"; fail "--version: exit $rc"; }
 grep -qE '^mpsquake [0-9]+\.[0-9]+\.[0-9]+ \(revision [^)]+\)$' "$TMP/v.log" \
   || fail "--version printed: $(cat "$TMP/v.log")"
 echo "ok: --version: $(cat "$TMP/v.log")"
 
 # 2. no arguments: the help (the subcommands listed), exit 0, nothing run
-(cd "$TMP" && "$EXE" > "$TMP/h.log" 2>&1) || { cat "$TMP/h.log"; fail "no arguments: exit $?"; }
+rc=0; (cd "$TMP" && "$EXE" > "$TMP/h.log" 2>&1) || rc=$?
+[[ $rc -eq 0 ]] || { cat "$TMP/h.log"; fail "no arguments: exit $rc"; }
 grep -q '^Usage:' "$TMP/h.log" || { cat "$TMP/h.log"; fail "no arguments: no usage line"; }
 for sub in run waves info; do
   grep -qE "^ +$sub " "$TMP/h.log" || { cat "$TMP/h.log"; fail "no arguments: help does not list '$sub'"; }
@@ -41,8 +43,8 @@ echo "ok: mpsquake waves runs the wave check"
 cores=$("$EXE" info | sed -n 's/^threads: //p')
 [[ $cores =~ ^[0-9]+$ ]] || fail "mpsquake info: no thread count"
 over=$((cores + 3))
-"$EXE" "${tiny[@]}" --out "$TMP/t" --threads $over > "$TMP/t.log" 2>&1 \
-  || { cat "$TMP/t.log"; fail "--threads $over: exit $?"; }
+rc=0; "$EXE" "${tiny[@]}" --out "$TMP/t" --threads $over > "$TMP/t.log" 2>&1 || rc=$?
+[[ $rc -eq 0 ]] || { cat "$TMP/t.log"; fail "--threads $over: exit $rc"; }
 n=$(grep -c -- "--threads $over is more than the $cores cores" "$TMP/t.log" || true)
 [[ $n -eq 1 ]] || { cat "$TMP/t.log"; fail "--threads $over on $cores cores: $n warning lines, expected 1"; }
 [[ -s "$TMP/t/receivers.csv" ]] || fail "--threads $over: no results"
@@ -71,8 +73,8 @@ else
   [[ ! -e "$TMP/i/receivers.csv" ]] || fail "cap refusal wrote results"
   for extra in "--isa sse2" ""; do
     # shellcheck disable=SC2086
-    MPSQUAKE_ISA=sse2 "$EXE" "${loud[@]}" --out "$TMP/j" $extra > "$TMP/j.log" 2>&1 \
-      || { cat "$TMP/j.log"; fail "MPSQUAKE_ISA=sse2 $extra: exit $?"; }
+    rc=0; MPSQUAKE_ISA=sse2 "$EXE" "${loud[@]}" --out "$TMP/j" $extra > "$TMP/j.log" 2>&1 || rc=$?
+    [[ $rc -eq 0 ]] || { cat "$TMP/j.log"; fail "MPSQUAKE_ISA=sse2 $extra: exit $rc"; }
     grep -q 'sse2 kernels' "$TMP/j.log" || { cat "$TMP/j.log"; fail "MPSQUAKE_ISA=sse2 $extra: not the sse2 kernels"; }
     rm -rf "$TMP/j"
   done
