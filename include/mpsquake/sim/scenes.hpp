@@ -1,12 +1,13 @@
 // mpsquake/sim/scenes.hpp: the geometry and materials of the shared reference
-// scenes (../shared/cases), as lattice specifications.
+// scenes (the shared case descriptions, not in this repository), as lattice
+// specifications.
 #pragma once
 #include "mpsquake/model.hpp"
 #include "mpsquake/sim/scene.hpp"
 
 namespace mpsquake {
 
-/// `wave-slope` (shared/cases/wave-slope.md): x in [0, 1600] m, crest y = 261
+/// `wave-slope` (the shared case wave-slope.md): x in [0, 1600] m, crest y = 261
 /// for x <= 600, 1:1 face to the toe (761, 100), plain y = 100; layers rock
 /// (y < 40), ground (40 <= y < 100), soft ground (y >= 100), seed Table 1.
 /// Materials: 0 soft ground, 1 ground, 2 rock. Stored in row order
