@@ -1,12 +1,13 @@
 // mpsquake/sim/scenes.hpp: the geometry and materials of the shared reference
-// scenes (../shared/cases), as lattice specifications.
+// scenes (the shared case descriptions, not in this repository), as lattice
+// specifications.
 #pragma once
 #include "mpsquake/model.hpp"
 #include "mpsquake/sim/scene.hpp"
 
 namespace mpsquake {
 
-/// `wave-slope` (shared/cases/wave-slope.md): x in [0, 1600] m, crest y = 261
+/// `wave-slope` (the shared case wave-slope.md): x in [0, 1600] m, crest y = 261
 /// for x <= 600, 1:1 face to the toe (761, 100), plain y = 100; layers rock
 /// (y < 40), ground (40 <= y < 100), soft ground (y >= 100), seed Table 1.
 /// Materials: 0 soft ground, 1 ground, 2 rock. Stored in row order
@@ -17,7 +18,7 @@ lattice_spec wave_slope_spec(double D = 2, double re_over_D = 2.1);
 
 /// The whole wave-slope case as a scene: the lattice above with the damping
 /// of Table 1 (7 / 3 / 3 %; `uniform_h` >= 0 puts that ratio in all three
-/// layers, e.g. 0.05 for the FEM reference of shared/refs), f1 = 2 Hz,
+/// layers, e.g. 0.05 for the FEM references of tests/data/refs), f1 = 2 Hz,
 /// f2 = 8 Hz, viscous base over rock with 2E Ricker input (A = 1 m/s2,
 /// fc = 4 Hz, t0 = 0.5 s) in x and y, the five receivers, 3.0 s sampled
 /// every 0.005 s. The same as cases/wave-slope.toml.
