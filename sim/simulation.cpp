@@ -21,6 +21,7 @@
 #include "mpsquake/solver.hpp"
 #include "run_internal.hpp"
 #include "simulation_impl.hpp"
+#include "receiver_filter.hpp"
 #include "steppers.hpp"
 
 namespace mpsquake {
@@ -42,6 +43,10 @@ struct typed_impl final : simulation::impl {
   std::size_t collapse_r = std::size_t(-1);
   std::shared_ptr<const motion> table;
   std::vector<double> u_static, vb, acc, vel, disp;
+  // receivers of a radius: the particles averaged (identities; empty: the one)
+  std::vector<std::vector<std::int32_t>> around;
+  std::unique_ptr<detail::lowpass_decimator> filt;  // output.receiver_filter = "lowpass"
+  std::vector<double> step_vals, filtered;
   // snapshots
   std::vector<std::size_t> real;    ///< storage index of each real particle, in identity order
   std::vector<std::int32_t> pos_of; ///< storage index -> position in `real`
@@ -97,6 +102,7 @@ struct typed_impl final : simulation::impl {
       if (rs.name == sc.collapse.receiver) collapse_r = r;
     }
     const std::size_t R = rid.size();
+    set_up_receivers();
     u_static.assign(2 * R, 0);
     vb.assign(2 * R, 0);
     acc.assign(2 * R, 0);
@@ -325,33 +331,90 @@ struct typed_impl final : simulation::impl {
     stage_wall = clock_type::now();
   }
 
+  // The particles of receivers with a radius, and the filter.
+  void set_up_receivers() {
+    around.assign(rid.size(), {});
+    for (std::size_t r = 0; r < rid.size(); ++r) {
+      const double rad = sc.receivers[r].radius;
+      if (!(rad > 0)) continue;
+      const std::size_t c = pidx(r);
+      for (std::size_t i = 0; i < m.n; ++i)
+        if (std::hypot(m.x0[i] - m.x0[c], m.y0[i] - m.y0[c]) <= rad * (1 + 1e-12))
+          around[r].push_back(m.id[i]);
+      std::sort(around[r].begin(), around[r].end());  // a fixed order of summation
+    }
+    if (sc.filter == receiver_filter::lowpass) {
+      const double cutoff = sc.filter_cutoff_hz > 0 ? sc.filter_cutoff_hz : 0.4 / sc.sample_dt;
+      filt = std::make_unique<detail::lowpass_decimator>(6 * rid.size(), per_sample, res.dt, cutoff);
+      res.receivers.filter = filt->describe();
+    } else {
+      res.receivers.filter = "none (the value at each sample)";
+    }
+  }
+  // The mean over a receiver's particles of f(storage index) (the one particle
+  // without a radius).
+  template <class F>
+  double mean_over(std::size_t r, F&& f) const {
+    if (around[r].empty()) return f(pidx(r));
+    double sum = 0;
+    for (std::int32_t id : around[r]) sum += f(std::size_t(m.index_of_id[std::size_t(id)]));
+    return sum / double(around[r].size());
+  }
   void sample_before(double tn) {
     const auto s = m.state();
     for (std::size_t r = 0; r < rid.size(); ++r) {
-      vb[2 * r] = double(m.vx[pidx(r)]);
-      vb[2 * r + 1] = double(m.vy[pidx(r)]);
+      vb[2 * r] = mean_over(r, [&](std::size_t i) { return double(m.vx[i]); });
+      vb[2 * r + 1] = mean_over(r, [&](std::size_t i) { return double(m.vy[i]); });
       // absolute: relative to the table + the table's (in the table's frame)
-      disp[2 * r] = table ? double(s.ux[pidx(r)]) + table->displacement(tn) : double(s.ux[pidx(r)]);
-      disp[2 * r + 1] = double(s.uy[pidx(r)]);
+      const double ux = mean_over(r, [&](std::size_t i) { return double(s.ux[i]); });
+      disp[2 * r] = table ? ux + table->displacement(tn) : ux;
+      disp[2 * r + 1] = mean_over(r, [&](std::size_t i) { return double(s.uy[i]); });
     }
   }
-  void sample_after(double tn) {
+  // a = (v^{n+1/2} - v^{n-1/2}) / dt, v their mean, at t_n
+  void measure_after(double tn) {
     const double dt = res.dt;
     const double at = table ? table->acceleration(tn) : 0.0;
     const double vt = table ? table->velocity(tn) : 0.0;
     for (std::size_t r = 0; r < rid.size(); ++r) {
-      const double vx = double(m.vx[pidx(r)]), vy = double(m.vy[pidx(r)]);
+      const double vx = mean_over(r, [&](std::size_t i) { return double(m.vx[i]); });
+      const double vy = mean_over(r, [&](std::size_t i) { return double(m.vy[i]); });
       acc[2 * r] = table ? (vx - vb[2 * r]) / dt + at : (vx - vb[2 * r]) / dt;
       acc[2 * r + 1] = (vy - vb[2 * r + 1]) / dt;
       vel[2 * r] = table ? 0.5 * (vx + vb[2 * r]) + vt : 0.5 * (vx + vb[2 * r]);
       vel[2 * r + 1] = 0.5 * (vy + vb[2 * r + 1]);
     }
+  }
+  void record(double t, std::span<const double> a, std::span<const double> v, std::span<const double> d) {
     receiver_history& rh = res.receivers;
-    rh.t.push_back(tn);
-    rh.acc.insert(rh.acc.end(), acc.begin(), acc.end());
-    rh.vel.insert(rh.vel.end(), vel.begin(), vel.end());
-    rh.disp.insert(rh.disp.end(), disp.begin(), disp.end());
-    if (out) out->add_sample(tn, acc, vel, disp);
+    rh.t.push_back(t);
+    rh.acc.insert(rh.acc.end(), a.begin(), a.end());
+    rh.vel.insert(rh.vel.end(), v.begin(), v.end());
+    rh.disp.insert(rh.disp.end(), d.begin(), d.end());
+    if (out) out->add_sample(t, a, v, d);
+  }
+  void sample_after(double tn) {
+    measure_after(tn);
+    record(tn, acc, vel, disp);
+  }
+  // With the filter: every step into it, the samples out as their windows fill.
+  void filter_step(double tn) {
+    measure_after(tn);
+    const std::size_t R2 = 2 * rid.size();
+    step_vals.resize(3 * R2);
+    std::copy(acc.begin(), acc.end(), step_vals.begin());
+    std::copy(vel.begin(), vel.end(), step_vals.begin() + long(R2));
+    std::copy(disp.begin(), disp.end(), step_vals.begin() + long(2 * R2));
+    filt->push(step_vals.data());
+    while (filt->ready()) emit_filtered();
+  }
+  void emit_filtered() {
+    const std::size_t R2 = 2 * rid.size();
+    filtered.resize(3 * R2);
+    const double t = double(filt->next() * per_sample) * res.dt;
+    filt->pop(filtered.data());
+    const std::span<const double> f(filtered);
+    record(t, f.subspan(0, R2), f.subspan(R2, R2), f.subspan(2 * R2, R2));
   }
 
   void progress_line() {
@@ -381,6 +444,7 @@ struct typed_impl final : simulation::impl {
   void end_run(bool stopped) {
     over = true;
     interrupted = stopped;
+    while (filt && filt->pending()) emit_filtered();  // the last samples: the window that exists
     const stepper_counts c = st.counts();
     if (res.collapse.collapse_stage == 0) record_broken();
     res.broken = c.broken;
@@ -407,9 +471,15 @@ struct typed_impl final : simulation::impl {
       return false;
     }
     const double tn = double(n) * dt;
-    if (sample) sample_before(tn);
-    st.step();
-    if (sample) sample_after(tn);
+    if (filt) {
+      sample_before(tn);
+      st.step();
+      filter_step(tn);
+    } else {
+      if (sample) sample_before(tn);
+      st.step();
+      if (sample) sample_after(tn);
+    }
     if (opt.progress) progress_line();
     if (++n > total) {
       end_run(false);
@@ -431,6 +501,7 @@ struct typed_impl final : simulation::impl {
     if (ids != rid) a.fail("the receivers' particles differ from those of the scene rebuilt here");
     a.vec(u_static);
     a.vec(vb);
+    if (filt) filt->io(a);
     a.size(next_stage);
     a.size(stage_first);
     if (a.reading()) {

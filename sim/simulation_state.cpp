@@ -114,8 +114,11 @@ void io_scene(state_archive& a, scene& sc) {
     a.str(r.name);
     a.pod(r.x);
     a.pod(r.y);
+    a.pod(r.radius);
   }
   for (double* x : {&sc.duration, &sc.dt_factor, &sc.sample_dt, &sc.snapshot_dt}) a.pod(*x);
+  a.pod(sc.filter);
+  a.pod(sc.filter_cutoff_hz);
   a.flag(sc.failure.enabled);
   a.pod(sc.failure.skin_over_D);
   a.pod(sc.gravity.g);
@@ -204,7 +207,7 @@ namespace {
 // The header: magic, version, a byte-order mark, the payload's size and its
 // 64-bit FNV-1a hash.
 constexpr char magic[8] = {'M', 'P', 'S', 'Q', 'S', 'A', 'V', 'E'};
-constexpr std::uint32_t format_version = 1;
+constexpr std::uint32_t format_version = 2;  // 2: receiver radius and filter
 constexpr std::uint32_t byte_order = 0x01020304;
 constexpr std::size_t header_bytes = 32;
 

@@ -46,7 +46,7 @@ void read_receivers(const table_in& root, scene& sc) {
   const auto rt = root.opt_tables("receivers", "an array of receiver tables ([[receivers]])");
   std::set<std::string> seen;
   for (std::size_t i = 0; i < rt.size(); ++i) {
-    const table_in r(c, *rt[i], elem("receivers", i), "a receiver", {"name", "x", "y"});
+    const table_in r(c, *rt[i], elem("receivers", i), "a receiver", {"name", "x", "y", "radius_m"});
     receiver_spec rs;
     rs.name = r.string("name", "a receiver name (string)");
     if (rs.name.empty()) r.bad("name", "a non-empty receiver name", "\"\"");
@@ -71,6 +71,10 @@ void read_receivers(const table_in& root, scene& sc) {
                      " m of the domain's boundary (it records the nearest surface particle)",
             in_quotes(rs.name) + " at (" + num(rs.x) + ", " + num(rs.y) + "), " + num(d) +
                 " m inside");
+    rs.radius = r.opt_number("radius_m", "a radius (number, m)").value_or(0.0);
+    if (!(rs.radius >= 0 && rs.radius <= 20 * s.D))
+      r.bad("radius_m", "a radius 0 <= r <= 20 D = " + num(20 * s.D) + " m (0: the one particle)",
+            num(rs.radius));
     sc.receivers.push_back(std::move(rs));
   }
 }
@@ -89,7 +93,8 @@ void read_run(const table_in& root, scene& sc) {
 
 void read_output(const table_in& root, scene& sc) {
   const table_in out(root.context(), root.table("output", "an [output] table"), "output",
-                     "[output]", {"sample_dt_s", "snapshot_dt_s"});
+                     "[output]",
+                     {"sample_dt_s", "snapshot_dt_s", "receiver_filter", "receiver_cutoff_Hz"});
   sc.sample_dt = out.number("sample_dt_s", "a receiver sampling interval (number, s)");
   if (!(sc.sample_dt > 0 && sc.sample_dt <= sc.duration))
     out.bad("sample_dt_s",
@@ -100,6 +105,24 @@ void read_output(const table_in& root, scene& sc) {
     out.bad("snapshot_dt_s",
             "a snapshot interval 0 <= dt <= run.duration_s = " + num(sc.duration) + " s (0: none)",
             num(sc.snapshot_dt));
+  const std::string filter = out.opt_string("receiver_filter", "a filter (string)").value_or("none");
+  if (filter == "lowpass")
+    sc.filter = receiver_filter::lowpass;
+  else if (filter != "none")
+    out.bad("receiver_filter", "\"none\" (the value at each sample) or \"lowpass\" (filtered "
+            "before decimation)", in_quotes(filter));
+  const auto cutoff = out.opt_number("receiver_cutoff_Hz", "a cutoff frequency (number, Hz)");
+  if (cutoff) {
+    const double nyquist = 0.5 / sc.sample_dt;
+    if (sc.filter != receiver_filter::lowpass)
+      out.bad("receiver_cutoff_Hz", "no cutoff unless receiver_filter = \"lowpass\"", num(*cutoff));
+    if (!(*cutoff >= 0.05 * nyquist && *cutoff <= 0.95 * nyquist))
+      out.bad("receiver_cutoff_Hz",
+              "a cutoff between 5 % and 95 % of the records' Nyquist frequency 0.5 / sample_dt_s = " +
+                  num(nyquist) + " Hz",
+              num(*cutoff));
+    sc.filter_cutoff_hz = *cutoff;
+  }
   // a snapshot holds every particle's fields: more often than the receivers
   // are sampled it is a snapshot every few steps (hundreds of MB), never meant
   if (sc.snapshot_dt > 0 && sc.snapshot_dt < sc.sample_dt * (1 - 1e-9))

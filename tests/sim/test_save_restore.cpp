@@ -175,6 +175,19 @@ TEST_CASE("save/restore: the wave-slope scene goes on bitwise", "[save]") {
   fs::remove_all(dir);
 }
 
+TEST_CASE("save/restore: filtered receivers of a radius go on bitwise", "[save][filter]") {
+  const fs::path dir = temp_dir("filter");
+  const scene sc = load_scene(case_file("wave-slope.toml"),
+                              std::vector<std::string>{"lattice.D=8", "run.duration_s=0.6",
+                                                       "output.receiver_filter=\"lowpass\"",
+                                                       "receivers.0.radius_m=12"});
+  REQUIRE(sc.filter == receiver_filter::lowpass);
+  const std::size_t total = simulation(sc).total_steps();
+  // saved while the filter holds samples not yet given out
+  check_continues(sc, {false, total / 3 + 5}, 2 * total / 3, dir);
+  fs::remove_all(dir);
+}
+
 TEST_CASE("save/restore: in float precision", "[save]") {
   const fs::path dir = temp_dir("float");
   const scene sc = wave_slope_small(true);
@@ -291,10 +304,10 @@ TEST_CASE("save/restore: bad files are refused with their name", "[save]") {
   std::string longer = bytes + "x";
   write_bytes(dir / "longer.state", longer);
   refused(dir / "longer.state", "corrupt");
-  std::string v2 = bytes;
-  v2[8] = 2;
-  write_bytes(dir / "v2.state", v2);
-  refused(dir / "v2.state", "format version 2");
+  std::string v9 = bytes;
+  v9[8] = 9;
+  write_bytes(dir / "v9.state", v9);
+  refused(dir / "v9.state", "format version 9");
   // the good one still restores
   CHECK(simulation::restore(good).steps() == 5);
   fs::remove_all(dir);

@@ -190,3 +190,38 @@ TEST_CASE("simulation: a scene that cannot fit is refused before anything is bui
   const run_estimate exact = estimate_run(ws, s.dt());
   CHECK(std::abs(exact.steps - double(s.total_steps())) <= 1);
 }
+
+TEST_CASE("simulation: filtered records and receivers of a radius", "[simulation][filter]") {
+  const std::vector<std::string> base{"lattice.D=8", "run.duration_s=0.6"};
+  std::vector<std::string> o = base;
+  o.push_back("output.receiver_filter=\"lowpass\"");
+  o.push_back("receivers.0.radius_m=12");
+  const scene raw = load_scene(case_file("wave-slope.toml"), base);
+  const scene sc = load_scene(case_file("wave-slope.toml"), o);
+  const run_result a = alone(raw, 2), b = alone(sc, 2), c = alone(sc, 1);
+  // as many samples at the same times; the same bits for any thread count
+  REQUIRE(b.receivers.t.size() == a.receivers.t.size());
+  CHECK(same_bits(a.receivers.t, b.receivers.t));
+  CHECK(same_receivers(b.receivers, c.receivers));
+  CHECK(b.receivers.filter.find("lowpass") != std::string::npos);
+  CHECK(a.receivers.filter.find("none") != std::string::npos);
+  // the filtered, averaged record differs from the point value but follows it
+  const std::size_t R = a.receivers.names.size(), S = a.receivers.t.size();
+  double diff = 0, peak = 0;
+  for (std::size_t k = 0; k < S; ++k) {
+    diff = std::max(diff, std::abs(b.receivers.ax(k, 0) - a.receivers.ax(k, 0)));
+    peak = std::max(peak, std::abs(a.receivers.ax(k, 0)));
+  }
+  CHECK(diff > 0);
+  CHECK(diff < 0.5 * peak);
+  // receivers without a radius, filtered: displacements agree closely (low frequency)
+  for (std::size_t r = 1; r < R; ++r)
+    for (std::size_t k = 0; k < S; ++k)
+      CHECK(std::abs(b.receivers.disp[(k * R + r) * 2] - a.receivers.disp[(k * R + r) * 2]) <
+            1e-3 * (1 + std::abs(a.receivers.disp[(k * R + r) * 2])) + 1e-6);
+  // stepped in pieces: the bits of one run
+  simulation s(sc, {});
+  while (s.step(37)) {
+  }
+  CHECK(same_receivers(s.receivers(), c.receivers));
+}

@@ -41,7 +41,10 @@ struct run_options {
 struct receiver_history {
   std::vector<std::string> names;
   std::vector<point2> at;      ///< positions of the particles used
-  std::vector<std::size_t> particle;  ///< their identities
+  std::vector<std::size_t> particle;  ///< their identities (the centre of a receiver with a radius)
+  /// How the records were decimated: "none (the value at each sample)" or the
+  /// low-pass filter (output.receiver_filter; sim/receiver_filter.hpp).
+  std::string filter;
   std::vector<double> t;       ///< sample times
   /// [sample][receiver][x, y]: acceleration (m/s2), velocity (m/s), displacement (m)
   std::vector<double> acc, vel, disp;

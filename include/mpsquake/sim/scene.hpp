@@ -31,7 +31,14 @@ struct receiver_spec {
   std::string name;
   double x = 0;
   double y = 0;
+  /// 0: the record of the surface particle nearest to (x, y); > 0: the mean
+  /// of the particles within this radius (m) of that particle (reference
+  /// positions), as an accelerometer of that size records.
+  double radius = 0;
 };
+
+/// How receiver records are decimated to output.sample_dt_s.
+enum class receiver_filter { none, lowpass };
 
 /// Failure and new contacts (method spec "Failure"; issue 4). Off: the scene
 /// runs the elastic step of before and pays nothing for failure.
@@ -107,6 +114,10 @@ struct scene {
   double dt_factor = 0.9; ///< time step as a fraction of the estimated stable step (0, 1]
   double sample_dt = 0;   ///< receiver sampling interval (s)
   double snapshot_dt = 0; ///< particle-field snapshot interval (s); 0: none
+  /// none: the value at each sample (a point in time); lowpass: filtered
+  /// over every step before decimation (sim/receiver_filter.hpp).
+  receiver_filter filter = receiver_filter::none;
+  double filter_cutoff_hz = 0;  ///< lowpass: -6 dB point (0: 0.4 / sample_dt)
   failure_spec failure;
   gravity_spec gravity;
   container_spec container;
