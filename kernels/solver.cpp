@@ -1,6 +1,7 @@
 // kernels/solver.cpp: the elastic step graph.
 #include "mpsquake/solver.hpp"
 
+#include <cmath>
 #include <iterator>
 #include <stdexcept>
 
@@ -79,6 +80,8 @@ elastic_solver<Real>::elastic_solver(model<Real>& m, double dt, const dt_estimat
     const std::string name = "viscous_boundary[" + std::to_string(q) + "]";
     if (!(vb.rate_x >= 0 && vb.rate_y >= 0))
       throw std::invalid_argument(name + ": expected dashpot rates >= 0");
+    if (!(vb.medium_rho >= 0) || !std::isfinite(vb.medium_rho))
+      throw std::invalid_argument(name + ": expected a medium density >= 0 (0: the particles')");
     if ((!vb.fx.empty() && vb.fx.size() != vb.ids.size()) ||
         (!vb.fy.empty() && vb.fy.size() != vb.ids.size()))
       throw std::invalid_argument(name + ": fx, fy must be empty or one per particle");
@@ -92,8 +95,12 @@ elastic_solver<Real>::elastic_solver(model<Real>& m, double dt, const dt_estimat
         throw std::invalid_argument(name + ": particle " + std::to_string(pid) +
                                     " is fixed; a dashpot needs a free particle");
       bd.index.push_back(std::int32_t(i));
-      bd.rate_x.push_back(Real(vb.rate_x));
-      bd.rate_y.push_back(Real(vb.rate_y));
+      // D rho V / m_i = (rho / rho_i) V / D: exactly the rate given when the
+      // particle is of the medium's density
+      const double rho_i = m_.materials[std::size_t(m_.mat[i])].rho;
+      const double scale = vb.medium_rho > 0 && rho_i != vb.medium_rho ? vb.medium_rho / rho_i : 1.0;
+      bd.rate_x.push_back(Real(vb.rate_x * scale));
+      bd.rate_y.push_back(Real(vb.rate_y * scale));
       if (!vb.fx.empty()) bd.fx.push_back(Real(vb.fx[k]));
       if (!vb.fy.empty()) bd.fy.push_back(Real(vb.fy[k]));
     }

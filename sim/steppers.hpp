@@ -61,6 +61,7 @@ struct elastic_stepper {
         vb.ids = ids;
         vb.rate_x = below.vs() / m.D;  // tangential
         vb.rate_y = below.vp() / m.D;  // normal
+        vb.medium_rho = below.rho;     // the force is D rho V of the medium below
         vb.input_x = sc.input_x;
         vb.input_y = sc.input_y;
         bounds.push_back(std::move(vb));

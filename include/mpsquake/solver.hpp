@@ -53,6 +53,12 @@ struct viscous_boundary {
   std::vector<std::int32_t> ids;  ///< particle identities (model::id)
   double rate_x = 0;              ///< V_x / D (1/s)
   double rate_y = 0;              ///< V_y / D (1/s)
+  /// Density of the medium below (kg/m3). The dashpot force per unit
+  /// thickness is D rho V (method spec, "Viscous boundary") with rho and V
+  /// the medium's: as an acceleration of particle i, (rho / rho_i) V / D. A
+  /// particle of another density than the medium's gets its rate scaled by
+  /// rho / rho_i; 0 takes each particle's own density (the rate as given).
+  double medium_rho = 0;
   std::shared_ptr<const motion> input_x;  ///< incident motion (null: none)
   std::shared_ptr<const motion> input_y;
   /// Optional constant force per particle (N/m), in the order of ids: the

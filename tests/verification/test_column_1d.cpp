@@ -100,3 +100,45 @@ TEST_CASE("1-D layered column against Haskell-Thomson", "[column]") {
   CHECK(c.nrmse_x_nominal < 0.5 * c4.nrmse_x_nominal);
   CHECK(c.nrmse_y_nominal < 0.5 * c4.nrmse_y_nominal);
 }
+
+// The viscous base stands for a half-space of its own material, which need
+// not be that of the bottom layer (method spec, "Viscous boundary": the
+// dashpot force is D rho V of the medium below). Here the column of the case
+// sits on a denser, stiffer bedrock than its rock layer. The reference is
+// the same Haskell-Thomson column over that half-space. Before the dashpot
+// took the medium's density (it used V/D as an acceleration: rho_rock V D
+// instead of rho_bedrock V D) this column was 15.3 % (x) and 15.3 % (y) off
+// at D = 2 m; with it, 1.05 % and 1.38 %.
+TEST_CASE("1-D column over a half-space of another material", "[column][halfspace]") {
+  auto run = [](double D) {
+    scene sc = column_1d_scene(D);
+    material bed = material::from_engineering("bedrock", 36, 30000, 0.30);
+    bed.damping = 0;  // the half-space of the exact solution is elastic
+    sc.lattice.materials.push_back(bed);
+    sc.base_medium = int(sc.lattice.materials.size() - 1);
+    run_options o;
+    o.threads = 2;
+    const run_result r = run_scene(sc, o);
+    const std::size_t S = r.receivers.t.size();
+    std::vector<double> ax(S), ay(S);
+    for (std::size_t s = 0; s < S; ++s) {
+      ax[s] = r.receivers.ax(s, 0);
+      ay[s] = r.receivers.ay(s, 0);
+    }
+    const auto& mats = sc.lattice.materials;  // 0 soft, 1 ground, 2 rock, 3 bedrock (below)
+    const double a1 = 2 * (2 * std::numbers::pi * 2) * (2 * std::numbers::pi * 8) /
+                      (2 * std::numbers::pi * 10);
+    const double a2 = 2 / (2 * std::numbers::pi * 10);
+    const std::vector<colx::layer_def> L{{161, mats[0]}, {60, mats[1]}, {40, mats[2]}};
+    const auto ex = colx::surface_acceleration(L, mats[3], a1, a2, false, 1, 4, 0.5, 0.005, S);
+    const auto ey = colx::surface_acceleration(L, mats[3], a1, a2, true, 1, 4, 0.5, 0.005, S);
+    const double nx = colx::nrmse(ax, ex), ny = colx::nrmse(ay, ey);
+    std::printf("  half-space of bedrock (rho %.0f, Vs %.0f, Vp %.0f m/s) under rock (rho %.0f): "
+                "D = %.0f m NRMSE x %.3f %%, y %.3f %%\n",
+                mats[3].rho, mats[3].vs(), mats[3].vp(), mats[2].rho, D, 100 * nx, 100 * ny);
+    return std::pair{nx, ny};
+  };
+  const auto [x2, y2] = run(2.0);
+  CHECK(x2 < 0.03);
+  CHECK(y2 < 0.03);
+}
