@@ -3,7 +3,10 @@
 #  1. release preset (SIMD kernels dispatched at run time): every CTest label
 #     (unit, verification, long, package);
 #  2. no-simd preset (scalar kernels only, the path of a CPU without SIMD):
-#     unit tests.
+#     unit tests;
+#  3. asan-ubsan preset (address and undefined-behaviour sanitizers): the
+#     program alone and the hostile cases (CTest label hostile: bad fields,
+#     absurd sizes, signals at every phase, full disks, busy folders).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh
@@ -17,4 +20,8 @@ echo "== no-simd build (scalar path)"
 cmake --preset no-simd >/dev/null
 cmake --build --preset no-simd
 (cd build/no-simd && ctest --output-on-failure -j2 -L unit)
+echo "== asan-ubsan build of the program (the hostile cases)"
+cmake --preset asan-ubsan >/dev/null
+cmake --build --preset asan-ubsan --target mpsquake
+(cd build/asan-ubsan && ctest --output-on-failure -j2 -L hostile)
 echo "== all suites passed in $(( $(date +%s) - start )) s"

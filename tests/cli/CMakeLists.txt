@@ -7,11 +7,11 @@ if(TARGET mpsquake)
   # SIGTERM in the static stage (tests/cli/test_refusals.sh)
   add_test(NAME cli_refusals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_refusals.sh
                                      $<TARGET_FILE:mpsquake> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(cli_refusals PROPERTIES LABELS unit TIMEOUT 300)
+  set_tests_properties(cli_refusals PROPERTIES LABELS "unit;hostile" TIMEOUT 300)
   # --version, the help without arguments, --threads, the MPSQUAKE_ISA cap
   add_test(NAME cli_options COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_options.sh
                                     $<TARGET_FILE:mpsquake> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(cli_options PROPERTIES LABELS unit TIMEOUT 300)
+  set_tests_properties(cli_options PROPERTIES LABELS "unit;hostile" TIMEOUT 300)
 endif()
 
 # The shipped cases (wave slope D = 4 m, centrifuge D = 2 m, 1-D column)
