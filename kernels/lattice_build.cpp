@@ -284,13 +284,7 @@ lattice_sites lattice_points(const lattice_spec& s) {
   if (s.domain.vertices.size() < 3) bad("domain", "a polygon of at least 3 vertices expected");
   if (!(std::abs(s.offset_x) < s.D && std::abs(s.offset_y) < s.D))
     bad("lattice.offset", "expected a shift |offset| < D");
-  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-  for (auto v : s.domain.vertices) {
-    xmin = std::min(xmin, v.x);
-    xmax = std::max(xmax, v.x);
-    ymin = std::min(ymin, v.y);
-    ymax = std::max(ymax, v.y);
-  }
+  const auto [xmin, ymin, xmax, ymax] = s.domain.bounds();
   for (std::size_t r = 0; r < s.regions.size(); ++r)
     if (s.regions[r].material < 0 || std::size_t(s.regions[r].material) >= s.materials.size())
       bad("regions[" + std::to_string(r) + "].material", "index out of range");

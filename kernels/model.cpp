@@ -60,6 +60,27 @@ bool polygon::contains(point2 p) const {
   return inside;
 }
 
+polygon::box polygon::bounds() const {
+  box b;
+  for (point2 v : vertices) {
+    b.xmin = std::min(b.xmin, v.x);
+    b.xmax = std::max(b.xmax, v.x);
+    b.ymin = std::min(b.ymin, v.y);
+    b.ymax = std::max(b.ymax, v.y);
+  }
+  return b;
+}
+
+double polygon::area() const {
+  double a = 0;
+  const std::size_t n = vertices.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const point2 u = vertices[k], v = vertices[(k + 1) % n];
+    a += u.x * v.y - v.x * u.y;
+  }
+  return std::abs(a) / 2;
+}
+
 polygon polygon::rectangle(double x0, double y0, double x1, double y1) {
   return polygon{{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}};
 }

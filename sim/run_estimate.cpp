@@ -24,16 +24,6 @@ constexpr double bytes_per_particle = 1600;    // measured 3.3 kB with the basis
 constexpr double bytes_per_failure_particle = 400;  // bond state, contacts
 constexpr double basis_limit = 1024.0 * 1024 * 1024;  // as estimate_stable_dt
 
-double polygon_area(const polygon& p) {
-  double a = 0;
-  const std::size_t n = p.vertices.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    const point2 u = p.vertices[k], v = p.vertices[(k + 1) % n];
-    a += u.x * v.y - v.x * u.y;
-  }
-  return std::abs(a) / 2;
-}
-
 // The stable step from closed forms, at or below the solver's: the rotation
 // mode 2 D / (sqrt(24) Vs) (within 0.2 % of the Lanczos limit undamped),
 // the lattice P mode D / Vp, and with Rayleigh damping the bound of a
@@ -88,16 +78,10 @@ run_estimate estimate_run(const scene& sc, double dt) {
   const lattice_spec& s = sc.lattice;
   run_estimate e;
   const double D = s.D;
-  double body = polygon_area(s.domain) / (D * D);
+  double body = s.domain.area() / (D * D);
   if (sc.container.enabled) {
-    double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-    for (point2 v : s.domain.vertices) {
-      xmin = std::min(xmin, v.x);
-      xmax = std::max(xmax, v.x);
-      ymin = std::min(ymin, v.y);
-      ymax = std::max(ymax, v.y);
-    }
-    body += 2 * ((xmax - xmin) / D + 4) + 4 * ((ymax - ymin) / D + 2);  // table, walls
+    const polygon::box b = s.domain.bounds();
+    body += 2 * ((b.xmax - b.xmin) / D + 4) + 4 * ((b.ymax - b.ymin) / D + 2);  // table, walls
   }
   e.particles = std::ceil(body);
   e.dt_exact = dt > 0;

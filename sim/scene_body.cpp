@@ -53,14 +53,11 @@ scene_body<Real> build_scene_body(const scene& sc) {
   lattice_sites ls = lattice_points(s);
   if (ls.points.empty()) throw std::invalid_argument("geometry.domain: no lattice point lies inside it");
   scene_body<Real> out;
-  out.xmin = out.ymin = 1e300;
-  out.xmax = out.ymax = -1e300;
-  for (auto v : s.domain.vertices) {
-    out.xmin = std::min(out.xmin, v.x);
-    out.xmax = std::max(out.xmax, v.x);
-    out.ymin = std::min(out.ymin, v.y);
-    out.ymax = std::max(out.ymax, v.y);
-  }
+  const polygon::box bb = s.domain.bounds();
+  out.xmin = bb.xmin;
+  out.xmax = bb.xmax;
+  out.ymin = bb.ymin;
+  out.ymax = bb.ymax;
   out.body_particles = ls.points.size();
   if (sc.container.enabled) {
     // the bottom row's material (the first site: rows go up)

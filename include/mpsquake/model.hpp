@@ -58,6 +58,13 @@ struct polygon {
   /// Centre-inside test; points on an edge count as inside.
   bool contains(point2 p) const;
   static polygon rectangle(double x0, double y0, double x1, double y1);
+  /// The bounding box of the vertices (+-1e300 inverted when empty).
+  struct box {
+    double xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;
+  };
+  box bounds() const;
+  /// The enclosed area (shoelace; the polygon is simple).
+  double area() const;
 };
 
 /// Where the material index of a lattice point comes from: the last region
