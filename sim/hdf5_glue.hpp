@@ -46,7 +46,7 @@ inline std::string hdf5_reason() {
   return innermost;
 }
 
-[[noreturn]] void fail_h5(const fs::path& file, const std::string& what) {
+[[noreturn]] inline void fail_h5(const fs::path& file, const std::string& what) {
   const std::string reason = hdf5_reason();
   throw std::runtime_error(file.string() + ": " + what +
                            (reason.empty() ? std::string() : " (HDF5: " + reason + ")"));
