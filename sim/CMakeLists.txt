@@ -10,7 +10,7 @@ add_library(mpsquake_sim solver.cpp failure_solver.cpp failure_step.cpp verifica
             scene/geometry_checks.cpp scene/read_lattice.cpp scene/read_materials.cpp
             scene/read_geometry.cpp scene/read_failure.cpp scene/read_base.cpp
             scene/read_motion.cpp scene/read_run.cpp
-            output.cpp output_snapshot.cpp xdmf.cpp run.cpp scene_body.cpp simulation.cpp simulation_state.cpp)
+            output.cpp output_snapshot.cpp result_folder.cpp xdmf.cpp run.cpp scene_body.cpp simulation.cpp simulation_state.cpp)
 add_library(mpsquake::sim ALIAS mpsquake_sim)
 mpsquake_target_defaults(mpsquake_sim)
 target_link_libraries(mpsquake_sim PUBLIC mpsquake_kernels

@@ -46,8 +46,23 @@ inline std::string hdf5_reason() {
   return innermost;
 }
 
+// The system's error text in an HDF5 description ("..., errno = 28, error
+// message = 'No space left on device', ..."); empty if it has none.
+inline std::string system_cause(const std::string& reason) {
+  const std::string key = "error message = '";
+  const std::size_t a = reason.find(key);
+  if (a == std::string::npos) return {};
+  const std::size_t b = reason.find('\'', a + key.size());
+  return b == std::string::npos ? std::string() : reason.substr(a + key.size(), b - a - key.size());
+}
+
+// Throws "FILE: WHAT: CAUSE", CAUSE the system's error text when HDF5's
+// innermost error has one (the usual case for I/O: "No space left on
+// device"), else "(HDF5: its description)".
 [[noreturn]] inline void fail_h5(const fs::path& file, const std::string& what) {
   const std::string reason = hdf5_reason();
+  const std::string cause = system_cause(reason);
+  if (!cause.empty()) throw std::runtime_error(file.string() + ": " + what + ": " + cause);
   throw std::runtime_error(file.string() + ": " + what +
                            (reason.empty() ? std::string() : " (HDF5: " + reason + ")"));
 }

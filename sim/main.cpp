@@ -3,7 +3,10 @@
 //   mpsquake run SCENE.toml --out DIR [--set key=value ...] [--threads N] [--isa NAME]
 //       runs a scene file (docs/scene-files.md) and writes receivers.csv,
 //       result.h5, result.xmf and receiver plots into DIR (docs/result-files.md).
-//       Ctrl-C or SIGTERM stops after the current step and leaves valid files.
+//       DIR is locked for the run (DIR/.mpsquake.lock); one holding another
+//       run's files is refused unless --overwrite. Ctrl-C or SIGTERM stops
+//       after the current step and leaves valid files under their .part
+//       names (exit 130).
 //
 //   mpsquake waves [--threads N] [--precision double|float] [--isa NAME] [--ppw N]...
 //       the default elastic job: standing P and S waves in a periodic block of
@@ -21,6 +24,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "mpsquake/sim/result_folder.hpp"
 #include "mpsquake/sim/run.hpp"
 #include "mpsquake/sim/verification.hpp"
 
@@ -51,16 +55,31 @@ std::filesystem::path plot_script(const char* argv0, const char* name = "plot_re
 }
 
 int run_file(const std::string& file, const std::string& out, const std::vector<std::string>& sets,
-             unsigned threads, const std::string& isa_s, bool plots, bool quiet, const char* argv0) {
+             unsigned threads, const std::string& isa_s, bool plots, bool quiet, bool overwrite,
+             const char* argv0) {
+  // the result directory and the scene are checked before any work: an
+  // empty --out, a file in its place, a directory in use or holding another
+  // run's files are refused here (result_folder), in well under a second
+  // a signal from here on stops the run and leaves its files (as .part)
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  if (out.empty()) throw std::runtime_error("--out is empty: give the result directory");
+  {
+    std::error_code ec;
+    const auto st = std::filesystem::status(out, ec);
+    if (std::filesystem::exists(st) && !std::filesystem::is_directory(st))
+      throw std::runtime_error("--out " + out + ": exists and is not a directory");
+  }
   const scene sc = load_scene(file, sets);
   run_options o;
   o.threads = threads;
   o.kernels = parse_isa(isa_s);
   o.out = out;
+  o.overwrite = overwrite;
+  // held until the program ends: the plots below are written under the lock
+  o.folder = result_folder::acquire(out, overwrite);
   o.progress = !quiet;
   o.stop = &g_stop;
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
   const run_result r = run_scene(sc, o);
   const auto& rh = r.receivers;
   std::printf("%s: %zu particles, dt %.6g s (limit %.6g s), %zu steps, %.2f s wall (setup %.2f s), "
@@ -78,7 +97,7 @@ int run_file(const std::string& file, const std::string& out, const std::vector<
     std::printf("%-12s %9.2f %9.2f %11.4f %11.4f\n", rh.names[q].c_str(), rh.at[q].x, rh.at[q].y, px,
                 py);
   }
-  if (plots) {
+  if (plots && r.stats.completed) {  // no pictures beside partial files
     const auto script = plot_script(argv0);
     if (script.empty() || !std::filesystem::exists("/usr/bin/python3")) {
       std::fprintf(stderr, "mpsquake: no plots (plot_receivers.py or /usr/bin/python3 not found)\n");
@@ -105,8 +124,16 @@ int run_file(const std::string& file, const std::string& out, const std::vector<
                   r.collapse.collapse_stage == r.collapse.stage[k] ? "  collapse" : "");
     if (r.collapse.collapse_stage == 0) std::printf("no collapse (threshold %.3g m)\n", r.collapse.threshold);
   }
+  if (!r.stats.completed) {
+    // the files keep their .part names: nothing incomplete looks complete
+    std::printf("partial results of the stopped run in %s (receivers.csv.part, result.h5.part%s; "
+                "readable, not renamed: see docs/result-files.md)\n",
+                out.c_str(), std::filesystem::exists(std::filesystem::path(out) / "result.xmf.part")
+                                 ? ", result.xmf.part" : "");
+    return 130;
+  }
   std::printf("results in %s\n", out.c_str());
-  return r.stats.completed ? 0 : 130;
+  return 0;
 }
 
 int run_waves(unsigned threads, const std::string& precision, const std::string& isa_s,
@@ -144,6 +171,7 @@ int run_waves(unsigned threads, const std::string& precision, const std::string&
 }  // namespace
 
 int main(int argc, char** argv) {
+  quiet_hdf5_for_program();
   CLI::App app{"mpsquake: MPS earthquake response and collapse of ground"};
   app.require_subcommand(0, 1);
   unsigned threads = 0;
@@ -162,7 +190,7 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "run a scene file (TOML) and write its results");
   std::string scene_file, out_dir;
   std::vector<std::string> sets;
-  bool no_plots = false, quiet = false;
+  bool no_plots = false, quiet = false, overwrite = false;
   run->add_option("scene", scene_file, "scene file (TOML)")->required();
   run->add_option("--out", out_dir, "result directory")->required();
   run->add_option("--set", sets, "override a scene value: key=value (dotted TOML path)");
@@ -170,9 +198,11 @@ int main(int argc, char** argv) {
   run->add_option("--isa", isa_s, "kernels: best, scalar, sse2, avx2, avx512");
   run->add_flag("--no-plots", no_plots, "do not write PNG plots");
   run->add_flag("--quiet", quiet, "no progress lines");
+  run->add_flag("--overwrite", overwrite,
+                "replace the files of an earlier run in --out (without it such a directory is refused)");
   CLI11_PARSE(app, argc, argv);
   try {
-    if (*run) return run_file(scene_file, out_dir, sets, threads, isa_s, !no_plots, quiet, argv[0]);
+    if (*run) return run_file(scene_file, out_dir, sets, threads, isa_s, !no_plots, quiet, overwrite, argv[0]);
     if (*info) {
       std::printf("instruction sets:");
       for (isa i : available_isas()) std::printf(" %s", std::string(isa_name(i)).c_str());

@@ -35,11 +35,15 @@ namespace mpsquake {
 
 using namespace h5glue;
 
-result_writer::result_writer(const std::filesystem::path& dir, const run_info& info,
-                             std::vector<receiver_point> receivers, std::span<const std::int32_t> id,
-                             std::span<const double> x0, std::span<const double> y0,
-                             std::span<const std::int32_t> material)
-    : p_(std::make_unique<impl>()) {
+void quiet_hdf5_for_program() {
+  H5dont_atexit();  // fails harmlessly when the library is already in use
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+
+namespace {
+void check_arguments(const std::vector<receiver_point>& receivers, std::span<const std::int32_t> id,
+                     std::span<const double> x0, std::span<const double> y0,
+                     std::span<const std::int32_t> material) {
   const std::size_t n = id.size();
   if (x0.size() != n || y0.size() != n || material.size() != n)
     throw std::invalid_argument("result_writer: id, x0, y0, material must have the same length (" +
@@ -49,28 +53,52 @@ result_writer::result_writer(const std::filesystem::path& dir, const run_info& i
   if (n > std::size_t(std::numeric_limits<std::int32_t>::max()))
     throw std::invalid_argument("result_writer: too many particles");
   check_receiver_names(receivers);
+}
+}  // namespace
 
+result_writer::result_writer(const std::filesystem::path& dir, const run_info& info,
+                             std::vector<receiver_point> receivers, std::span<const std::int32_t> id,
+                             std::span<const double> x0, std::span<const double> y0,
+                             std::span<const std::int32_t> material)
+    : p_(std::make_unique<impl>()) {
+  check_arguments(receivers, id, x0, y0, material);
+  open(result_folder::acquire(dir, false), info, std::move(receivers), id, x0, y0, material);
+}
+
+result_writer::result_writer(std::shared_ptr<result_folder> folder, const run_info& info,
+                             std::vector<receiver_point> receivers, std::span<const std::int32_t> id,
+                             std::span<const double> x0, std::span<const double> y0,
+                             std::span<const std::int32_t> material)
+    : p_(std::make_unique<impl>()) {
+  if (!folder) throw std::invalid_argument("result_writer: no result folder");
+  check_arguments(receivers, id, x0, y0, material);
+  open(std::move(folder), info, std::move(receivers), id, x0, y0, material);
+}
+
+void result_writer::open(std::shared_ptr<result_folder> folder, const run_info& info,
+                         std::vector<receiver_point> receivers, std::span<const std::int32_t> id,
+                         std::span<const double> x0, std::span<const double> y0,
+                         std::span<const std::int32_t> material) {
+  const fs::path dir = folder->path();
   impl& p = *p_;
+  p.folder = std::move(folder);
   p.dir = dir;
-  p.csv_path = dir / "receivers.csv";
-  p.h5_path = dir / "result.h5";
-  p.xmf_path = dir / "result.xmf";
+  p.csv_final = dir / "receivers.csv";
+  p.h5_final = dir / "result.h5";
+  p.xmf_final = dir / "result.xmf";
+  p.csv_path = dir / "receivers.csv.part";
+  p.h5_path = dir / "result.h5.part";
+  p.xmf_path = dir / "result.xmf.part";
   p.xmf_tmp_path = dir / "result.xmf.tmp";
   p.receivers = std::move(receivers);
-  p.n = n;
+  p.n = id.size();
   p.ref_x.assign(x0.begin(), x0.end());
   p.ref_y.assign(y0.begin(), y0.end());
   p.row.reserve(32 + 40 * p.receivers.size());
 
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw std::runtime_error(dir.string() + ": cannot create the output directory: " + ec.message());
-  if (!fs::is_directory(dir, ec))
-    throw std::runtime_error(dir.string() + ": cannot create the output directory: not a directory");
-
   hdf5_quiet quiet;
-  // result.h5 first: HDF5's lock on it stops a second writer into the same
-  // directory before it truncates anything else
+  // The folder's lock is held and it holds no run files (result_folder):
+  // both files are created new (H5F_ACC_EXCL, "wx"), never truncated.
   p.create_h5(info, id, x0, y0, material);
   p.open_csv();
 }
@@ -131,6 +159,7 @@ void result_writer::finish(const run_stats& s) {
   p.flush_h5();
   if (p.close_all() < 0) fail_h5(p.h5_path, "close failed");
   p.close_csv(true);
+  if (s.completed) p.commit();
 }
 
 const std::filesystem::path& result_writer::directory() const noexcept { return p_->dir; }

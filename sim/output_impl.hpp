@@ -4,6 +4,7 @@
 // sim/output.cpp.
 #pragma once
 #include "mpsquake/sim/output.hpp"
+#include "mpsquake/sim/result_folder.hpp"
 
 
 #include <hdf5.h>
@@ -84,7 +85,12 @@ using namespace output_detail;
 // ------------------------------------------------------------------- writer
 
 struct result_writer::impl {
+  // While the run is going the files have their .part names (csv_path,
+  // h5_path, xmf_path); finish() of a completed run renames them to the
+  // final ones. HDF5 and CSV messages name the file actually written.
+  std::shared_ptr<result_folder> folder;  // the directory's lock, held while the writer lives
   fs::path dir, csv_path, h5_path, xmf_path, xmf_tmp_path;
+  fs::path csv_final, h5_final, xmf_final;
   std::vector<receiver_point> receivers;
   std::size_t n = 0;  // particles
   std::vector<double> ref_x, ref_y;  // x0, y0: reference positions, for the snapshot geometry
@@ -96,6 +102,7 @@ struct result_writer::impl {
   h5_id file, receivers_t, receivers_acc, receivers_vel, receivers_disp, snapshots_group;
   std::size_t samples = 0;
   std::vector<double> snapshot_times;
+  std::vector<long long> broken_pairs;  // per snapshot; -1: no broken dataset
   double last_t = 0;
   bool finishing = false;  // finish() entered: the destructor writes no stats
   std::vector<float> scratch;
@@ -121,7 +128,7 @@ struct result_writer::impl {
   }
 
   void open_csv() {
-    csv = std::fopen(csv_path.c_str(), "w");
+    csv = std::fopen(csv_path.c_str(), "wx");  // never an existing file
     if (csv == nullptr)
       throw std::runtime_error(csv_path.string() + ": cannot create the file: " + errno_text(errno));
     row = "t";
@@ -266,7 +273,7 @@ struct result_writer::impl {
     // B-tree nodes that do not split as the file grows (see the top).
     checked(H5Pset_sym_k(fcpl.get(), 16, group_leaf_k), h5_path, "cannot create the file");
     checked(H5Pset_istore_k(fcpl.get(), chunk_btree_k), h5_path, "cannot create the file");
-    file = checked(H5Fcreate(h5_path.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), H5Fclose,
+    file = checked(H5Fcreate(h5_path.c_str(), H5F_ACC_EXCL, fcpl.get(), H5P_DEFAULT), H5Fclose,
                    h5_path, "cannot create the file");
 
     const hid_t root = file.get();
@@ -293,6 +300,21 @@ struct result_writer::impl {
     units(write_fixed(particles.get(), "x0", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, x0.data(), n).get(), "m");
     units(write_fixed(particles.get(), "y0", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, y0.data(), n).get(), "m");
     write_fixed(particles.get(), "material", H5T_STD_I32LE, H5T_NATIVE_INT32, material.data(), n);
+    {  // reference positions x0, y0, 0: the geometry of the broken bonds in result.xmf
+      std::vector<double> xyz0(3 * n, 0.0);
+      for (std::size_t i = 0; i < n; ++i) {
+        xyz0[3 * i] = x0[i];
+        xyz0[3 * i + 1] = y0[i];
+      }
+      h5_id space = make_space({hsize_t(n), 3}, {}, h5_path);
+      h5_id d = checked(H5Dcreate2(particles.get(), "xyz0", H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
+                                   H5P_DEFAULT, H5P_DEFAULT),
+                        H5Dclose, h5_path, "cannot write dataset /particles/xyz0");
+      if (n > 0)
+        checked(H5Dwrite(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, xyz0.data()), h5_path,
+                "cannot write dataset /particles/xyz0");
+      units(d.get(), "m");
+    }
     {  // the Polyvertex connectivity of result.xmf: 0 .. n-1
       std::vector<std::int32_t> vertex(n);
       for (std::size_t i = 0; i < n; ++i) vertex[i] = std::int32_t(i);
@@ -347,8 +369,10 @@ struct result_writer::impl {
 
   // ------------------------------------------------------------- XDMF
 
-  void write_xmf() {
-    const std::string x = xdmf_text(h5_path.filename().string(), n, snapshot_times, field_names);
+  // The XMF naming the HDF5 file `h5` (its name beside it), written to
+  // result.xmf.tmp and renamed to `target`.
+  void write_xmf(const fs::path& h5, const fs::path& target) {
+    const std::string x = xdmf_text(h5.filename().string(), n, snapshot_times, field_names, broken_pairs);
 
     std::FILE* f = std::fopen(xmf_tmp_path.c_str(), "w");
     if (f == nullptr)
@@ -362,10 +386,34 @@ struct result_writer::impl {
       throw std::runtime_error(xmf_tmp_path.string() + ": write failed: " + errno_text(e2));
     }
     std::error_code ec;
-    fs::rename(xmf_tmp_path, xmf_path, ec);
+    fs::rename(xmf_tmp_path, target, ec);
     if (ec)
-      throw std::runtime_error(xmf_path.string() + ": cannot replace it by " +
+      throw std::runtime_error(target.string() + ": cannot replace it by " +
                                xmf_tmp_path.filename().string() + ": " + ec.message());
+  }
+
+  // ------------------------------------------------------------- commit
+
+  static void rename_or_throw(const fs::path& from, const fs::path& to) {
+    std::error_code ec;
+    fs::rename(from, to, ec);
+    if (ec)
+      throw std::runtime_error(to.string() + ": cannot rename " + from.filename().string() +
+                               " to it: " + ec.message());
+  }
+
+  // A completed run's files get their final names, result.h5 last: a
+  // directory with result.h5 and no .part file holds a complete run. A kill
+  // in between leaves result.h5.part, so the run still reads as unfinished.
+  void commit() {
+    rename_or_throw(csv_path, csv_final);
+    if (!snapshot_times.empty()) {
+      write_xmf(h5_final, xmf_final);
+      std::error_code ec;
+      fs::remove(xmf_path, ec);
+      if (ec) throw std::runtime_error(xmf_path.string() + ": cannot remove it: " + ec.message());
+    }
+    rename_or_throw(h5_path, h5_final);
   }
 
   // -------------------------------------------------------- interrupted

@@ -74,8 +74,9 @@ void result_writer::add_snapshot(double t, const snapshot_fields& f) {
   p.attr_count(p.snapshots_group.get(), "count", k + 1);
   p.flush_h5();
   p.snapshot_times.push_back(t);
+  p.broken_pairs.push_back(f.has_broken ? (long long)(f.broken.size() / 2) : -1);
   p.last_t = std::max(p.last_t, t);
-  p.write_xmf();
+  p.write_xmf(p.h5_path, p.xmf_path);
 }
 
 std::size_t result_writer::snapshots() const noexcept { return p_->snapshot_times.size(); }

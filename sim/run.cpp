@@ -6,6 +6,7 @@
 #include <string>
 
 #include "mpsquake/sim/failure_solver.hpp"
+#include "mpsquake/sim/result_folder.hpp"
 #include "mpsquake/sim/simulation.hpp"
 #include "run_internal.hpp"
 
@@ -27,7 +28,7 @@ std::string detail::fmt_time(double s) {
 
 template <class Real>
 std::unique_ptr<result_writer> detail::open_result_writer(
-    const scene& sc, const std::filesystem::path& dir, const model<Real>& m, const std::string& kernels,
+    const scene& sc, std::shared_ptr<result_folder> dir, const model<Real>& m, const std::string& kernels,
     unsigned threads, double dt, double dt_limit, const std::vector<receiver_point>& rpts,
     const std::vector<std::size_t>& real) {
   run_info info;
@@ -51,13 +52,13 @@ std::unique_ptr<result_writer> detail::open_result_writer(
     x0.push_back(m.x0[i]);
     y0.push_back(m.y0[i]);
   }
-  return std::make_unique<result_writer>(dir, info, rpts, id, x0, y0, mat);
+  return std::make_unique<result_writer>(std::move(dir), info, rpts, id, x0, y0, mat);
 }
 template std::unique_ptr<result_writer> detail::open_result_writer<float>(
-    const scene&, const std::filesystem::path&, const model<float>&, const std::string&, unsigned, double,
+    const scene&, std::shared_ptr<result_folder>, const model<float>&, const std::string&, unsigned, double,
     double, const std::vector<receiver_point>&, const std::vector<std::size_t>&);
 template std::unique_ptr<result_writer> detail::open_result_writer<double>(
-    const scene&, const std::filesystem::path&, const model<double>&, const std::string&, unsigned, double,
+    const scene&, std::shared_ptr<result_folder>, const model<double>&, const std::string&, unsigned, double,
     double, const std::vector<receiver_point>&, const std::vector<std::size_t>&);
 
 run_result run_scene(const scene& sc, const run_options& opt) {
@@ -69,7 +70,10 @@ run_result run_scene(const scene& sc, const run_options& opt) {
   so.progress_interval = opt.progress_interval;
   so.unchecked_dt_scale = opt.unchecked_dt_scale;
   simulation s(sc, so);
-  if (!opt.out.empty()) s.attach_output(opt.out);
+  if (opt.folder)
+    s.attach_output(opt.folder);
+  else if (!opt.out.empty())
+    s.attach_output(result_folder::acquire(opt.out, opt.overwrite));
   s.run();
   s.finish();
   if (!s.unstable().empty()) throw instability_error(s.unstable());

@@ -15,7 +15,7 @@ std::string fmt_time(double seconds);
 /// The result files of a run of `sc` into `dir`: the run's description
 /// and the real particles `real` (storage indices, in identity order).
 template <class Real>
-std::unique_ptr<result_writer> open_result_writer(const scene& sc, const std::filesystem::path& dir,
+std::unique_ptr<result_writer> open_result_writer(const scene& sc, std::shared_ptr<result_folder> dir,
                                                   const model<Real>& m, const std::string& kernels,
                                                   unsigned threads, double dt, double dt_limit,
                                                   const std::vector<receiver_point>& rpts,

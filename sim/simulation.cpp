@@ -254,14 +254,14 @@ struct typed_impl final : simulation::impl {
                    res.setup_seconds, res.lattice_seconds, res.dt_seconds);
   }
 
-  void attach_output(const std::filesystem::path& dir) override {
+  void attach_output(std::shared_ptr<result_folder> dir) override {
     if (!attachable)
       throw std::logic_error("simulation::attach_output after the first step (of the run or since restore)");
     std::vector<receiver_point> rpts;
     for (std::size_t r = 0; r < rid.size(); ++r)
       rpts.push_back({res.receivers.names[r], res.receivers.at[r].x, res.receivers.at[r].y});
     index_real();
-    out = detail::open_result_writer(sc, dir, m, res.kernels, ex->concurrency(), res.dt,
+    out = detail::open_result_writer(sc, std::move(dir), m, res.kernels, ex->concurrency(), res.dt,
                                      res.limit.dt_limit, rpts, real);
   }
 
@@ -607,7 +607,13 @@ simulation::~simulation() {
 simulation::simulation(simulation&&) noexcept = default;
 simulation& simulation::operator=(simulation&&) noexcept = default;
 
-void simulation::attach_output(const std::filesystem::path& dir) { p_->attach_output(dir); }
+void simulation::attach_output(const std::filesystem::path& dir) {
+  p_->attach_output(result_folder::acquire(dir, false));
+}
+void simulation::attach_output(std::shared_ptr<result_folder> folder) {
+  if (!folder) throw std::invalid_argument("simulation::attach_output: no result folder");
+  p_->attach_output(std::move(folder));
+}
 bool simulation::step(std::size_t count) { return p_->step(count); }
 bool simulation::run_until(double t) {
   if (t >= duration()) {

@@ -41,7 +41,7 @@ struct simulation::impl {
   impl(const scene& s, const simulation_options& o) : sc(s), opt(o), tty(isatty(2) != 0) {}
   virtual ~impl() = default;
   virtual bool step(std::size_t count) = 0;
-  virtual void attach_output(const std::filesystem::path& dir) = 0;
+  virtual void attach_output(std::shared_ptr<result_folder> dir) = 0;
   virtual particle_state_view particles() const = 0;
   virtual double solver_time() const = 0;
   virtual std::size_t solver_steps() const = 0;

@@ -6,8 +6,50 @@
 
 namespace mpsquake {
 
+namespace {
+
+std::string time_text(double t) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", t);
+  return b;
+}
+
+// The broken bonds of every snapshot as line segments between the
+// reference positions of their two particles (/particles/xyz0): in ParaView
+// the failure line in the undeformed body, as a geotechnical engineer reads
+// it. A snapshot without broken bonds gets one zero-length segment at
+// particle 0 (an inline item): not every XDMF reader takes an empty
+// topology. Empty when no snapshot has a broken dataset (no failure).
+std::string broken_bonds_collection(const std::string& h5, std::size_t particles,
+                                    std::span<const double> times, std::span<const long long> broken) {
+  bool any = false;
+  for (long long b : broken) any = any || b >= 0;
+  if (!any || broken.size() != times.size()) return {};
+  const std::string nn = std::to_string(particles);
+  std::string x = "    <Grid Name=\"broken bonds\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    const long long pairs = broken[k] < 0 ? 0 : broken[k];
+    const std::string np = std::to_string(pairs > 0 ? pairs : 1);
+    const std::string conn =
+        pairs > 0 ? "<DataItem Dimensions=\"" + np + " 2\" NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">" +
+                        h5 + ":/snapshots/" + snapshot_name(k) + "/broken</DataItem>"
+                  : std::string("<DataItem Dimensions=\"1 2\" NumberType=\"Int\" Precision=\"4\" Format=\"XML\">0 0</DataItem>");
+    x += "    <Grid Name=\"broken_" + snapshot_name(k) + "\" GridType=\"Uniform\">\n";
+    x += "      <Time Value=\"" + time_text(times[k]) + "\"/>\n";
+    x += "      <Topology TopologyType=\"Polyline\" NumberOfElements=\"" + np +
+         "\" NodesPerElement=\"2\">\n        " + conn + "\n      </Topology>\n";
+    x += "      <Geometry GeometryType=\"XYZ\">\n        <DataItem Dimensions=\"" + nn +
+         " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" + h5 +
+         ":/particles/xyz0</DataItem>\n      </Geometry>\n";
+    x += "    </Grid>\n";
+  }
+  return x + "    </Grid>\n";
+}
+
+}  // namespace
+
 std::string xdmf_text(const std::string& h5, std::size_t particles, std::span<const double> times,
-                      std::span<const char* const> fields) {
+                      std::span<const char* const> fields, std::span<const long long> broken) {
   const std::string nn = std::to_string(particles);
   auto item = [&](const std::string& dims_text, const char* number_type, int precision,
                   const std::string& path) {
@@ -44,7 +86,9 @@ std::string xdmf_text(const std::string& h5, std::size_t particles, std::span<co
     x += attribute("y0", item(nn, "Float", 8, "/particles/y0"));
     x += "    </Grid>\n";
   }
-  x += "    </Grid>\n  </Domain>\n</Xdmf>\n";
+  x += "    </Grid>\n";
+  x += broken_bonds_collection(h5, particles, times, broken);
+  x += "  </Domain>\n</Xdmf>\n";
   return x;
 }
 

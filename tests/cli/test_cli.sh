@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The mpsquake program end to end (CTest cli_run): a short run of the 1-D
 # column writes every result file; a bad --set is refused naming the key; a
-# run stopped by SIGTERM half way leaves readable files marked interrupted.
+# run stopped by SIGTERM half way leaves readable .part files marked
+# interrupted. The hostile cases of the result directory: test_hostile_out.sh.
 #   test_cli.sh MPSQUAKE_EXE SOURCE_DIR
 set -euo pipefail
 EXE=$1
@@ -46,7 +47,7 @@ echo "ok: bad value refused: $(grep -m1 poisson "$TMP/b.log")"
 pid=$!
 # wait (up to 2 min: the scalar build on a busy machine is slow) for 20 samples
 for _ in $(seq 600); do
-  [[ -s "$TMP/c/receivers.csv" ]] && (( $(wc -l < "$TMP/c/receivers.csv") > 20 )) && break
+  [[ -s "$TMP/c/receivers.csv.part" ]] && (( $(wc -l < "$TMP/c/receivers.csv.part") > 20 )) && break
   kill -0 $pid 2>/dev/null || break
   sleep 0.2
 done
@@ -56,7 +57,12 @@ wait $pid
 rc=$?
 set -e
 [[ $rc -eq 130 ]] || { cat "$TMP/c.log"; fail "interrupted run: exit $rc, expected 130"; }
-/usr/bin/python3 - "$TMP/c/result.h5" "$TMP/c/receivers.csv" <<'PY' || fail "interrupted files"
+# the files keep their .part names (docs/result-files.md): nothing looks complete
+for f in result.h5 receivers.csv result.xmf receivers.png; do
+  [[ ! -e "$TMP/c/$f" ]] || fail "interrupted run: $f has the name of a complete run"
+done
+grep -q "partial results of the stopped run" "$TMP/c.log" || { cat "$TMP/c.log"; fail "no partial-results line"; }
+/usr/bin/python3 - "$TMP/c/result.h5.part" "$TMP/c/receivers.csv.part" <<'PY' || fail "interrupted files"
 import sys, h5py, numpy as np
 rows = [l for l in open(sys.argv[2]) if l[0] not in "#t"]
 with h5py.File(sys.argv[1], "r") as f:

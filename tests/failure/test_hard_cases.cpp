@@ -203,16 +203,18 @@ TEST_CASE("hard case: a run that goes unstable stops with a clear error and read
   CHECK(msg.find("unstable at step") != std::string::npos);
   CHECK(msg.find("particles") != std::string::npos);
   CHECK(msg.find(" at (") != std::string::npos);  // named with their positions
-  // the output is there and readable: h5py reads it (completed = 0)
-  REQUIRE(fs::exists(dir / "result.h5"));
-  REQUIRE(fs::exists(dir / "receivers.csv"));
+  // the output is there and readable, under the .part names of a run that
+  // did not finish: h5py reads it (completed = 0)
+  CHECK(!fs::exists(dir / "result.h5"));
+  REQUIRE(fs::exists(dir / "result.h5.part"));
+  REQUIRE(fs::exists(dir / "receivers.csv.part"));
   if (fs::exists("/usr/bin/python3")) {
     const std::string cmd =
         "/usr/bin/python3 -c \"import h5py,sys; f = h5py.File(sys.argv[1], 'r'); "
         "assert int(f.attrs['completed']) == 0, 'completed'; "
 
         "assert int(f['snapshots'].attrs['count']) >= 1, 'snapshots'\" '" +
-        (dir / "result.h5").string() + "'";
+        (dir / "result.h5.part").string() + "'";
     CHECK(std::system(cmd.c_str()) == 0);
   }
   fs::remove_all(dir);

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "mpsquake/sim/output.hpp"
+#include "mpsquake/sim/result_folder.hpp"
 
 namespace fs = std::filesystem;
 using namespace mpsquake;
@@ -332,31 +333,39 @@ std::string trim(const std::string& s) {
 // result.xmf against result.h5: well formed, a temporal collection whose
 // every HDF DataItem names an existing dataset of the stated dimensions and
 // type. Returns the times of its grids.
-std::vector<double> check_xmf(const fs::path& dir, hid_t f) {
+std::vector<double> check_xmf(const fs::path& dir, hid_t f, const std::string& xmf = "result.xmf",
+                              const std::string& h5 = "result.h5") {
   std::vector<xml_element> els;
   std::string why;
-  const std::string text = slurp(dir / "result.xmf");
+  const std::string text = slurp(dir / xmf);
   INFO(text.substr(0, 2000));
   REQUIRE(parse_xml(text, els, why));
   REQUIRE(els.at(0).tag == "Xdmf");
   CHECK(els[0].attrs["Version"] == "2.0");
-  std::vector<double> times;
-  std::size_t collections = 0, items = 0;
+  std::vector<double> times, bond_times;
+  std::size_t collections = 0, items = 0, bond_items = 0;
+  bool in_bonds = false;  // the "broken bonds" collection comes last
   for (const xml_element& e : els) {
     if (e.tag == "Grid" && e.attrs.count("CollectionType")) {
       ++collections;
       CHECK(e.attrs.at("CollectionType") == "Temporal");
+      in_bonds = e.attrs.at("Name") == "broken bonds";
     }
-    if (e.tag == "Time") times.push_back(std::stod(e.attrs.at("Value")));
-    if (e.tag == "Topology") CHECK(e.attrs.at("TopologyType") == "Polyvertex");
+    if (e.tag == "Time") (in_bonds ? bond_times : times).push_back(std::stod(e.attrs.at("Value")));
+    if (e.tag == "Topology") CHECK(e.attrs.at("TopologyType") == (in_bonds ? "Polyline" : "Polyvertex"));
     if (e.tag == "Geometry") CHECK(e.attrs.at("GeometryType") == "XYZ");
     if (e.tag != "DataItem") continue;
-    ++items;
+    ++(in_bonds ? bond_items : items);
+    if (in_bonds && e.attrs.at("Format") == "XML") {  // no broken bond: one zero-length segment
+      CHECK(e.attrs.at("Dimensions") == "1 2");
+      CHECK(trim(e.text) == "0 0");
+      continue;
+    }
     REQUIRE(e.attrs.at("Format") == "HDF");
     const std::string ref = trim(e.text);
     const std::size_t colon = ref.find(':');
     REQUIRE(colon != std::string::npos);
-    CHECK(ref.substr(0, colon) == "result.h5");  // relative to the .xmf
+    CHECK(ref.substr(0, colon) == h5);  // relative to the .xmf
     const std::string path = ref.substr(colon + 1);
     INFO(path);
     REQUIRE(exists(f, path));
@@ -370,8 +379,12 @@ std::vector<double> check_xmf(const fs::path& dir, hid_t f) {
     want += e.attrs.at("Precision");
     CHECK(type_of(f, path) == want);
   }
-  CHECK(collections == 1);
+  CHECK((collections == 1 || collections == 2));
   CHECK(items == times.size() * (1 + 1 + 9 + 4));  // topology, geometry, fields, fixed
+  if (collections == 2) {  // the broken bonds: one grid per snapshot, topology and geometry
+    CHECK(bond_times == times);
+    CHECK(bond_items == 2 * times.size());
+  }
   return times;
 }
 
@@ -396,8 +409,8 @@ std::string expected_header() {
 
 // Every row of receivers.csv complete and equal to the samples written, to
 // the printed digits. Returns the number of rows.
-std::size_t check_csv(const fs::path& dir) {
-  const std::string text = slurp(dir / "receivers.csv");
+std::size_t check_csv(const fs::path& dir, const std::string& name = "receivers.csv") {
+  const std::string text = slurp(dir / name);
   REQUIRE(!text.empty());
   CHECK(text.back() == '\n');  // no partial last row
   std::vector<std::string> lines = split(text, '\n');
@@ -557,6 +570,9 @@ TEST_CASE("result files of a small run read back", "[output]") {
     CHECK_THROWS_AS(w.finish(s), std::logic_error);
   }
   CHECK(!fs::exists(dir / "result.xmf.tmp"));
+  // a completed run: the final names only, the lock file gone with the writer
+  for (const char* part : {"result.h5.part", "receivers.csv.part", "result.xmf.part", ".mpsquake.lock"})
+    CHECK(!fs::exists(dir / part));
 
   h5_file f(dir / "result.h5");
   REQUIRE(f.id >= 0);
@@ -654,8 +670,12 @@ TEST_CASE("a writer destroyed without finish() leaves an interrupted run", "[out
     for (std::size_t k = 0; k < 4; ++k) add_sample_k(w, k, 3);
     add_snapshot_k(w, 0);
     add_snapshot_k(w, 1);
+    CHECK(fs::exists(dir / ".mpsquake.lock"));  // the directory is held while the writer lives
   }
-  h5_file f(dir / "result.h5");
+  // not completed: the files keep their .part names, and none has the final one
+  for (const char* final_name : {"result.h5", "receivers.csv", "result.xmf"})
+    CHECK(!fs::exists(dir / final_name));
+  h5_file f(dir / "result.h5.part");
   REQUIRE(f.id >= 0);
   CHECK(attr_double(f.id, "completed") == 0);
   CHECK(attr_double(f.id, "steps") == 0);                   // not known to the writer
@@ -663,8 +683,41 @@ TEST_CASE("a writer destroyed without finish() leaves an interrupted run", "[out
   CHECK(attr_double(f.id, "wall_seconds") >= 0);
   CHECK(check_receivers(f.id, 4) == 4);
   check_snapshot(f.id, 1, rd);
-  CHECK(check_xmf(dir, f.id).size() == 2);
-  CHECK(check_csv(dir) == 4);
+  CHECK(check_xmf(dir, f.id, "result.xmf.part", "result.h5.part").size() == 2);
+  CHECK(check_csv(dir, "receivers.csv.part") == 4);
+}
+
+TEST_CASE("broken bonds in result.xmf: a Polyline over the reference positions", "[output]") {
+  const fs::path dir = fresh_dir("broken");
+  const run_data rd;
+  const std::vector<std::int32_t> pairs = {0, 1, 5, 6};  // two broken bonds in snapshot 1
+  {
+    result_writer w(dir, test_info(), test_receivers(), rd.id, rd.x0, rd.y0, rd.material);
+    std::vector<double> v(n_particles, 0.0);
+    for (std::size_t k = 0; k < 2; ++k) {
+      add_sample_k(w, k, 3);
+      snapshot_fields f{v, v, v, v, v, v, v, v, v, {}, true};
+      if (k == 1) f.broken = pairs;
+      w.add_snapshot(0.05 * double(k), f);
+    }
+    // while the run goes, the .part XMF names the .part HDF5 file
+    h5_file part(dir / "result.h5.part");
+    REQUIRE(part.id >= 0);
+    CHECK(check_xmf(dir, part.id, "result.xmf.part", "result.h5.part").size() == 2);
+    run_stats done;
+    done.completed = true;
+    w.finish(done);
+  }
+  h5_file f(dir / "result.h5");
+  REQUIRE(f.id >= 0);
+  CHECK(shape(f.id, "/particles/xyz0") == (std::vector<hsize_t>{n_particles, 3}));
+  CHECK(shape(f.id, "/snapshots/000001/broken") == (std::vector<hsize_t>{2, 2}));
+  CHECK(check_xmf(dir, f.id) == std::vector<double>{0.0, 0.05});
+  const std::string text = slurp(dir / "result.xmf");
+  CHECK(text.find("NumberOfElements=\"2\" NodesPerElement=\"2\"") != std::string::npos);
+  CHECK(text.find("result.h5:/snapshots/000001/broken") != std::string::npos);
+  CHECK(text.find("result.h5:/particles/xyz0") != std::string::npos);
+  CHECK(text.find("result.h5.part") == std::string::npos);  // rewritten for the final name
 }
 
 TEST_CASE("a run without receivers or snapshots", "[output]") {
@@ -673,10 +726,13 @@ TEST_CASE("a run without receivers or snapshots", "[output]") {
   {
     result_writer w(dir, test_info(), {}, rd.id, rd.x0, rd.y0, rd.material);
     for (int k = 0; k < 3; ++k) w.add_sample(0.01 * k, {}, {}, {});
-    w.finish(run_stats{});
+    run_stats done;
+    done.completed = true;
+    w.finish(done);
   }
   CHECK(slurp(dir / "receivers.csv") == "t\n0\n0.01\n0.02\n");
   CHECK(!fs::exists(dir / "result.xmf"));  // written with the first snapshot
+  CHECK(!fs::exists(dir / "result.xmf.part"));
   h5_file f(dir / "result.h5");
   REQUIRE(f.id >= 0);
   CHECK(shape(f.id, "/receivers/t") == std::vector<hsize_t>{3});
@@ -708,23 +764,48 @@ TEST_CASE("result_writer: bad arguments and I/O failures", "[output]") {
     std::ofstream(base / "file") << "x";
     const std::string msg = message_of(base / "file" / "out");
     CHECK_THAT(msg, Catch::Contains((base / "file" / "out").string()) &&
-                        Catch::Contains("cannot create the output directory"));
+                        Catch::Contains("cannot create the directory"));
   }
-  SECTION("receivers.csv not writable") {
-    fs::create_directories(base / "csv" / "receivers.csv");  // a directory in its place
-    const std::string msg = message_of(base / "csv");
-    CHECK_THAT(msg, Catch::Contains("receivers.csv") && Catch::Contains("cannot create the file"));
+  // the obstacles below are put in place after the directory was taken
+  // (result_folder refuses a directory that already has files of these names)
+  auto message_in = [&](const fs::path& dir, const fs::path& obstacle) {
+    std::string msg;
+    const std::string err = capture_stderr([&] {
+      try {
+        auto folder = result_folder::acquire(dir, false);
+        fs::create_directories(obstacle);
+        result_writer w(folder, test_info(), test_receivers(), rd.id, rd.x0, rd.y0, rd.material);
+      } catch (const std::runtime_error& e) {
+        msg = e.what();
+      }
+    });
+    CHECK(err.empty());
+    return msg;
+  };
+  SECTION("receivers.csv.part not writable") {
+    const std::string msg = message_in(base / "csv", base / "csv" / "receivers.csv.part");
+    CHECK_THAT(msg, Catch::Contains("receivers.csv.part") && Catch::Contains("cannot create the file"));
   }
-  SECTION("result.h5 not writable") {
-    fs::create_directories(base / "h5" / "result.h5");
-    const std::string msg = message_of(base / "h5");
-    CHECK_THAT(msg, Catch::Contains((base / "h5" / "result.h5").string()) &&
-                        Catch::Contains("cannot create the file") && Catch::Contains("HDF5:"));
+  SECTION("result.h5.part not writable") {
+    const std::string msg = message_in(base / "h5", base / "h5" / "result.h5.part");
+    CHECK_THAT(msg, Catch::Contains((base / "h5" / "result.h5.part").string()) &&
+                        Catch::Contains("cannot create the file"));
+  }
+  SECTION("a directory holding another run's files is refused, their files untouched") {
+    const fs::path dir = base / "old";
+    fs::create_directories(dir);
+    std::ofstream(dir / "result.h5") << "old";
+    const std::string msg = message_of(dir);
+    CHECK_THAT(msg, Catch::Contains(dir.string()) && Catch::Contains("holds the results of an earlier run") &&
+                        Catch::Contains("--overwrite"));
+    CHECK(slurp(dir / "result.h5") == "old");
+    CHECK(!fs::exists(dir / "result.h5.part"));
   }
   SECTION("result.xmf not replaceable") {
     const fs::path dir = base / "xmf";
-    fs::create_directories(dir / "result.xmf" / "occupied");  // rename over a non-empty directory fails
-    result_writer w(dir, test_info(), test_receivers(), rd.id, rd.x0, rd.y0, rd.material);
+    auto folder = result_folder::acquire(dir, false);
+    fs::create_directories(dir / "result.xmf.part" / "occupied");  // rename over a non-empty directory fails
+    result_writer w(folder, test_info(), test_receivers(), rd.id, rd.x0, rd.y0, rd.material);
     add_sample_k(w, 0, 3);
     try {
       add_snapshot_k(w, 0);
@@ -738,9 +819,11 @@ TEST_CASE("result_writer: bad arguments and I/O failures", "[output]") {
     result_writer w(dir, test_info(), test_receivers(), rd.id, rd.x0, rd.y0, rd.material);
     add_sample_k(w, 0, 3);
     const std::string msg = message_of(dir);
-    CHECK_THAT(msg, Catch::Contains("result.h5") && Catch::Contains("cannot create the file"));
+    CHECK_THAT(msg, Catch::Contains(dir.string()) && Catch::Contains("in use by another mpsquake run"));
     add_sample_k(w, 1, 3);  // the first writer's files untouched
-    w.finish(run_stats{});
+    run_stats done;
+    done.completed = true;
+    w.finish(done);
     CHECK(check_csv(dir) == 2);
   }
   SECTION("bad arguments") {
@@ -825,7 +908,8 @@ kill_result run_and_kill(const fs::path& dir, std::size_t samples, std::size_t e
 // existing datasets, the CSV has only complete rows.
 void check_killed(const fs::path& dir, const kill_result& r) {
   const run_data rd;
-  h5_file f(dir / "result.h5");
+  CHECK(!fs::exists(dir / "result.h5"));  // never the final name before finish()
+  h5_file f(dir / "result.h5.part");
   REQUIRE(f.id >= 0);  // opens as is: no h5clear needed
   CHECK(attr_double(f.id, "completed") == 0);
   const std::size_t n = check_receivers(f.id, r.samples);
@@ -833,13 +917,13 @@ void check_killed(const fs::path& dir, const kill_result& r) {
   REQUIRE(count >= double(r.snapshots));
   for (std::size_t k = 0; k < std::size_t(count); ++k) check_snapshot(f.id, k, rd);
   if (count > 0) {  // the XMF is rewritten after the flush that counted the snapshot
-    const std::size_t grids = check_xmf(dir, f.id).size();
+    const std::size_t grids = check_xmf(dir, f.id, "result.xmf.part", "result.h5.part").size();
     CHECK(grids >= r.snapshots);
     CHECK(double(grids) <= count);
     CHECK(double(grids) >= count - 1);
   }
   // the CSV row goes out before the HDF5 append: at most one row ahead
-  const std::size_t rows = check_csv(dir);
+  const std::size_t rows = check_csv(dir, "receivers.csv.part");
   CHECK(rows >= n);
   CHECK(rows <= n + 1);
 }

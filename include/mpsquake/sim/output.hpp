@@ -10,12 +10,16 @@
 //                  /snapshots/<k>/{t, ux, uy, vx, vy, theta, p, sxx, syy, sxy}
 //                  per snapshot; attributes: scene text, code revision,
 //                  time step, stable step, run statistics;
-//   result.xmf     XDMF 2 temporal collection of the snapshots (a
-//                  Polyvertex grid over x0 + u), opened by ParaView as an
-//                  animated particle field; rewritten after every snapshot.
-// Every append is flushed (H5Fflush, the CSV row, the XMF rewrite), so a run
-// killed part way leaves readable files with everything written so far;
-// finish() writes the final statistics and closes.
+//   result.xmf     XDMF 2 temporal collections of the snapshots (a
+//                  Polyvertex grid over x0 + u; the broken bonds as a
+//                  Polyline over x0), opened by ParaView as an animated
+//                  particle field; rewritten after every snapshot.
+// While the run is going the three files are receivers.csv.part,
+// result.h5.part and result.xmf.part; finish() of a completed run renames
+// them (result.h5 last). Every append is flushed (H5Fflush, the CSV row, the
+// XMF rewrite), so a run stopped or killed part way leaves readable .part
+// files with everything written so far. The directory is held by a
+// result_folder (mpsquake/sim/result_folder.hpp) for the writer's lifetime.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -26,6 +30,8 @@
 #include <vector>
 
 namespace mpsquake {
+
+class result_folder;
 
 struct run_info {
   std::string scene_name;
@@ -87,11 +93,27 @@ struct receiver_point {
   double y = 0;
 };
 
+/// For a program that writes results, first thing in main(): turns off
+/// HDF5's automatic error printing (H5Eset_auto2; every HDF5 failure of the
+/// writer is reported by its exception, naming the file and the cause) and
+/// HDF5's clean-up at exit (H5dont_atexit): after a close that failed, e.g.
+/// on a full disk, HDF5 1.10's clean-up crashes or prints "infinite loop
+/// closing library". The writer closes its files itself.
+void quiet_hdf5_for_program();
+
 class result_writer {
  public:
-  /// Creates `dir` (and parents) and the files; throws std::runtime_error
-  /// naming the file on any I/O failure. id, x0, y0, material: the real
-  /// particles, in the order of every snapshot.
+  /// Writes into a directory held by `folder` (result_folder::acquire:
+  /// locked, no files of another run): creates receivers.csv.part and
+  /// result.h5.part (new files, never an existing one); throws
+  /// std::runtime_error naming the file on any I/O failure. id, x0, y0,
+  /// material: the real particles, in the order of every snapshot.
+  result_writer(std::shared_ptr<result_folder> folder, const run_info& info,
+                std::vector<receiver_point> receivers, std::span<const std::int32_t> id,
+                std::span<const double> x0, std::span<const double> y0,
+                std::span<const std::int32_t> material);
+  /// The same into `dir`, taken with result_folder::acquire(dir, false):
+  /// refused when another run writes there or its files are there.
   result_writer(const std::filesystem::path& dir, const run_info& info,
                 std::vector<receiver_point> receivers, std::span<const std::int32_t> id,
                 std::span<const double> x0, std::span<const double> y0,
@@ -110,11 +132,18 @@ class result_writer {
   /// Number of snapshots written so far.
   std::size_t snapshots() const noexcept;
   /// Writes the statistics (also as attributes of result.h5) and closes.
+  /// A completed run (s.completed) then renames its files from their .part
+  /// names to the final ones (result.h5 last); a run that is not complete
+  /// keeps the .part names.
   void finish(const run_stats& s);
 
   const std::filesystem::path& directory() const noexcept;
 
  private:
+  void open(std::shared_ptr<result_folder> folder, const run_info& info,
+            std::vector<receiver_point> receivers, std::span<const std::int32_t> id,
+            std::span<const double> x0, std::span<const double> y0,
+            std::span<const std::int32_t> material);
   struct impl;
   std::unique_ptr<impl> p_;
 };

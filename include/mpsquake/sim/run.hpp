@@ -11,12 +11,14 @@
 #include <atomic>
 #include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "mpsquake/kernels.hpp"
 #include "mpsquake/model.hpp"
 #include "mpsquake/sim/output.hpp"
+#include "mpsquake/sim/result_folder.hpp"
 #include "mpsquake/sim/scene.hpp"
 #include "mpsquake/timestep.hpp"
 
@@ -26,6 +28,12 @@ struct run_options {
   unsigned threads = 0;                  ///< 0: all cores
   isa kernels = best_isa();
   std::filesystem::path out;             ///< result directory; empty: no files
+  /// Replace the files of an earlier run in `out` (result_folder::acquire);
+  /// without it such a directory is refused.
+  bool overwrite = false;
+  /// A directory already taken (result_folder::acquire, e.g. by the program
+  /// before any work): used instead of `out` when set.
+  std::shared_ptr<result_folder> folder;
   bool progress = false;                 ///< progress lines on stderr
   double progress_interval = 2.0;        ///< wall seconds between progress lines
   const std::atomic<bool>* stop = nullptr;  ///< when set (e.g. by a signal), stop after the step

@@ -89,7 +89,11 @@ class simulation {
   /// Writes the result files into `dir` from now on (docs/result-files.md).
   /// Allowed before the first step, and on a restored simulation before its
   /// first step (the files then hold what comes after the restore).
+  /// The directory is taken with result_folder::acquire(dir, false): refused
+  /// when another run writes there or holds its files there.
   void attach_output(const std::filesystem::path& dir);
+  /// The same into a directory already taken (result_folder::acquire).
+  void attach_output(std::shared_ptr<result_folder> folder);
 
   /// Saves the whole state between steps (before the first step, after the
   /// static stage: any time step() is not running) into `file`: the scene

@@ -24,7 +24,8 @@ def fail(msg):
 def main():
     d, samples, snapshots, particles = sys.argv[1], *map(int, sys.argv[2:5])
     killed = "--killed" in sys.argv[5:]
-    with h5py.File(os.path.join(d, "result.h5"), "r") as f:
+    # a run that did not finish keeps the .part name (docs/result-files.md)
+    with h5py.File(os.path.join(d, "result.h5.part" if killed else "result.h5"), "r") as f:
         names = [n.decode() if isinstance(n, bytes) else n for n in f["receivers/names"][()]]
         nr = len(names)
         t = f["receivers/t"][()]
