@@ -16,3 +16,13 @@ if(TARGET mpsquake)
                    --check ${PROJECT_SOURCE_DIR}/tests/data/bitwise_baseline.txt)
   set_tests_properties(cli_bitwise_baseline PROPERTIES LABELS "verification;long" TIMEOUT 900)
 endif()
+
+# Hostile cases of the result directory (tests/cli/test_hostile_out.sh): a
+# second run into a busy folder (HDF5 locking on and off), reruns with and
+# without --overwrite, bad --out and scene paths, signals at several moments,
+# a full disk (a 300 kB tmpfs where mounting is allowed). About 30 s.
+if(TARGET mpsquake)
+  add_test(NAME cli_hostile_out COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_hostile_out.sh $<TARGET_FILE:mpsquake>
+                                ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli_hostile_out PROPERTIES LABELS unit TIMEOUT 600)
+endif()
