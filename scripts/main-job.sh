@@ -6,7 +6,8 @@
 # plots go to results/wave-slope-D<D>/ for the D actually used
 # (results/wave-slope-D4/ by default, results/wave-slope-D2/ with
 # --set lattice.D=2), unless --out is given. Extra arguments go to
-# `mpsquake run`.
+# `mpsquake run`: a folder holding an earlier run's results is refused
+# unless --overwrite is among them (docs/result-files.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 

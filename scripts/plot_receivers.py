@@ -85,6 +85,10 @@ def main():
         sys.exit(f"{csv}: no such file")
     run_dir = os.path.dirname(os.path.abspath(csv))
     label = args.label or os.path.basename(run_dir)
+    if csv.endswith(".part") and not args.out:
+        # a run that did not complete (docs/result-files.md): no receivers.png
+        # beside its files, where it would look like a complete run's plot
+        sys.exit(f"{csv}: the run did not complete; give --out PNG outside its directory")
     out = args.out or os.path.join(run_dir, "receivers.png")
 
     t, series, names = read_receivers_csv(csv)

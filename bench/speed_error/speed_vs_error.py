@@ -91,7 +91,8 @@ def nrmse(a, b):
 
 
 def run(exe, scene, outdir, D, prec, dtf, threads):
-    cmd = [exe, "run", scene, "--out", outdir, "--no-plots", "--quiet", "--threads", str(threads),
+    # the sweep owns its run folders: a rerun replaces them
+    cmd = [exe, "run", scene, "--out", outdir, "--overwrite", "--no-plots", "--quiet", "--threads", str(threads),
            "--set", f"lattice.D={D}", "--set", f'lattice.precision="{prec}"',
            "--set", f"run.dt_factor={dtf}"]
     t0 = time.time()

@@ -25,13 +25,13 @@ mkdir -p "$OUT/runs"
   echo "# machine: $(lscpu | sed -n 's/^Model name: *//p') ($(nproc) cores), $(date -u +%FT%TZ)"
   echo "# revision: $(git describe --always --dirty)"
 } > "$OUT/machine_D${D}.txt"
-$EXE run cases/wave-slope-uniform5.toml --out "$OUT/runs/uniform5_D$D" --set lattice.D=$D --threads $T \
+$EXE run cases/wave-slope-uniform5.toml --out "$OUT/runs/uniform5_D$D" --overwrite --set lattice.D=$D --threads $T \
   | tee "$OUT/uniform5_D${D}_run.txt"
 /usr/bin/python3 bench/compare/compare_receivers.py "$OUT/runs/uniform5_D$D/receivers.csv" "$REF" \
   --labels "MPS D=$D m" "FEM Q4 h=$H m" --plot "$OUT/uniform5_D${D}_slope_top.png" \
   --json "$OUT/uniform5_D${D}_vs_fem.json" | tee "$OUT/uniform5_D${D}_vs_fem.txt"
 /usr/bin/python3 bench/compare/compare_receivers.py "$OUT/runs/uniform5_D$D/receivers.csv" "$REF" \
   --labels "MPS D=$D m" "FEM Q4 h=$H m" --plot-all --plot "$OUT/uniform5_D${D}_all.png" >/dev/null
-$EXE run cases/wave-slope.toml --out "$OUT/runs/layered_D$D" --set lattice.D=$D --threads $T \
+$EXE run cases/wave-slope.toml --out "$OUT/runs/layered_D$D" --overwrite --set lattice.D=$D --threads $T \
   | tee "$OUT/layered_D${D}_run.txt"
 cp "$OUT/runs/layered_D$D/receivers.png" "$OUT/layered_D${D}_receivers.png" 2>/dev/null || true
