@@ -608,6 +608,8 @@ simulation::simulation(simulation&&) noexcept = default;
 simulation& simulation::operator=(simulation&&) noexcept = default;
 
 void simulation::attach_output(const std::filesystem::path& dir) {
+  if (!p_->attachable)  // before the directory is taken: nothing is created
+    throw std::logic_error("simulation::attach_output after the first step (of the run or since restore)");
   p_->attach_output(result_folder::acquire(dir, false));
 }
 void simulation::attach_output(std::shared_ptr<result_folder> folder) {

@@ -232,14 +232,16 @@ TEST_CASE("save/restore: a run saved after a stop goes on; output after a restor
   r.attach_output(dir / "out");
   CHECK(r.step(35));
   CHECK_THROWS_AS(r.attach_output(dir / "out2"), std::logic_error);
+  CHECK(!fs::exists(dir / "out2"));  // refused before the directory is taken
   CHECK(same_particles(r.particles(), ref.particles()));
   CHECK(same_receivers(r.receivers(), ref.receivers()));
   // a finished run stays over
   while (r.step(100000)) {
   }
   r.finish();
-  CHECK(fs::exists(dir / "out" / "result.h5"));
+  CHECK(fs::exists(dir / "out" / "result.h5"));  // completed: the final names
   CHECK(fs::exists(dir / "out" / "receivers.csv"));
+  CHECK(!fs::exists(dir / "out" / "result.h5.part"));
   r.save(dir / "done.state");
   CHECK(simulation::restore(dir / "done.state").over());
   // a static stage stopped part way holds no state to go on from
