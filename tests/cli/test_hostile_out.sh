@@ -99,11 +99,13 @@ echo "1. busy folder"
 pid=$!
 wait_samples "$TMP/busy" $pid 20 || { cat "$TMP/busy.log"; fail "first run did not start"; }
 grep -q "pid $pid" "$TMP/busy/.mpsquake.lock" || fail "lock file does not name pid $pid"
-for locking in default FALSE; do
+for locking in default FALSE overwrite; do  # "overwrite": --overwrite does not break the lock either
   before=$(stat -c %s "$TMP/busy/result.h5.part")
   set +e
   if [[ $locking == FALSE ]]; then
     HDF5_USE_FILE_LOCKING=FALSE "$EXE" run "$SCENE" --out "$TMP/busy" "${SMALL[@]}" > "$TMP/b2.log" 2>&1
+  elif [[ $locking == overwrite ]]; then
+    HDF5_USE_FILE_LOCKING=FALSE "$EXE" run "$SCENE" --out "$TMP/busy" --overwrite "${SMALL[@]}" > "$TMP/b2.log" 2>&1
   else
     "$EXE" run "$SCENE" --out "$TMP/busy" "${SMALL[@]}" > "$TMP/b2.log" 2>&1
   fi
@@ -111,14 +113,20 @@ for locking in default FALSE; do
   set -e
   refused "$TMP/b2.log" $rc "in use by another mpsquake run (pid $pid"
   (( $(stat -c %s "$TMP/busy/result.h5.part") >= before )) || fail "result.h5.part shrank (locking $locking)"
-  $PY -c "import h5py,sys; h5py.File(sys.argv[1],'r')" "$TMP/busy/result.h5.part" 2>/dev/null ||
-    HDF5_USE_FILE_LOCKING=FALSE $PY -c "import h5py,sys; h5py.File(sys.argv[1],'r')" "$TMP/busy/result.h5.part" ||
-    fail "running job's result.h5.part does not open (locking $locking)"
+  # a reader without locking sees the state of some flush; one that lands
+  # inside a flush may fail: retry (docs/result-files.md, reading while a run goes)
+  opened=0
+  for _ in 1 2 3 4 5 6 7 8; do
+    if HDF5_USE_FILE_LOCKING=FALSE $PY -c "import h5py,sys; h5py.File(sys.argv[1],'r')['receivers/t'][()]" \
+         "$TMP/busy/result.h5.part" 2>/dev/null; then opened=1; break; fi
+    sleep 0.1
+  done
+  ((opened)) || fail "running job's result.h5.part does not open (after the refusal, locking $locking)"
 done
 set +e; wait $pid; rc=$?; set -e
 [[ $rc -eq 0 ]] || { cat "$TMP/busy.log"; fail "first run: exit $rc"; }
 complete "$TMP/busy" 4001 21
-echo "ok: busy folder refused (HDF5 locking on and off), first run complete"
+echo "ok: busy folder refused (HDF5 locking on and off, --overwrite), first run complete"
 
 # 2. a rerun into a finished folder: refused without --overwrite, files untouched
 echo "2. rerun into a finished folder"
