@@ -159,8 +159,8 @@ TEST_CASE("broken bonds in result.xmf: a Polyline over the reference positions",
   const std::vector<std::int32_t> pairs = {0, 1, 5, 6};  // two broken bonds in snapshot 1
   {
     result_writer w(dir, test_info(), test_receivers(), rd.id, rd.x0, rd.y0, rd.material);
-    std::vector<double> v(n_particles, 0.0);
     for (std::size_t k = 0; k < 2; ++k) {
+      const std::vector<double> v(n_particles, 0.1 * double(k));  // the particles move
       add_sample_k(w, k, 3);
       snapshot_fields f{v, v, v, v, v, v, v, v, v, {}, true};
       if (k == 1) f.broken = pairs;
@@ -184,6 +184,14 @@ TEST_CASE("broken bonds in result.xmf: a Polyline over the reference positions",
   CHECK(text.find("result.h5:/snapshots/000001/broken") != std::string::npos);
   CHECK(text.find("result.h5:/particles/xyz0") != std::string::npos);
   CHECK(text.find("result.h5.part") == std::string::npos);  // rewritten for the final name
+  if (have_python_module("paraview.simple")) {  // both readers: 1 (the zero-length segment), 2 lines
+    const std::string cmd = "/usr/bin/python3 " + (source_dir / "output" / "check_paraview.py").string() +
+                            " " + (dir / "result.xmf").string() + " 2 " + std::to_string(n_particles) +
+                            " --bonds 1,2";
+    CHECK(std::system(cmd.c_str()) == 0);
+  } else {
+    WARN("no paraview in /usr/bin/python3: the broken bonds not opened in ParaView");
+  }
 }
 
 TEST_CASE("a run without receivers or snapshots", "[output]") {
