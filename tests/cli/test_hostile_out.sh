@@ -94,7 +94,7 @@ wait_samples() {  # DIR PID N: until DIR/receivers.csv.part has N rows
 # HDF5's file locking: refused by the folder's lock before it opens anything;
 # the first run's result.h5.part keeps growing and the run ends complete
 echo "1. busy folder"
-"$EXE" run "$SCENE" --out "$TMP/busy" --set lattice.D=4 --set run.duration_s=20 \
+"$EXE" run "$SCENE" --out "$TMP/busy" --set lattice.D=4 --set run.duration_s=30 \
   --set output.snapshot_dt_s=1 --no-plots --quiet > "$TMP/busy.log" 2>&1 &
 pid=$!
 wait_samples "$TMP/busy" $pid 20 || { cat "$TMP/busy.log"; fail "first run did not start"; }
@@ -122,10 +122,11 @@ for locking in default FALSE overwrite; do  # "overwrite": --overwrite does not 
     sleep 0.1
   done
   ((opened)) || fail "running job's result.h5.part does not open (after the refusal, locking $locking)"
+  kill -0 $pid 2>/dev/null || fail "the first run ended before the second was tried: lengthen it"
 done
 set +e; wait $pid; rc=$?; set -e
 [[ $rc -eq 0 ]] || { cat "$TMP/busy.log"; fail "first run: exit $rc"; }
-complete "$TMP/busy" 4001 21
+complete "$TMP/busy" 6001 31
 echo "ok: busy folder refused (HDF5 locking on and off, --overwrite), first run complete"
 
 # 2. a rerun into a finished folder: refused without --overwrite, files untouched
