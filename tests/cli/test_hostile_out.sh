@@ -205,7 +205,8 @@ done
 echo "ok: signals leave readable .part files, marked incomplete"
 
 # 6. a full disk: one clear message naming the file and the cause, exit 2,
-# no HDF5 error stack, no "infinite loop closing library"; the files stay .part
+# no HDF5 error stack, no "infinite loop closing library"; the files stay .part.
+# A read-only file system: refused before any work.
 echo "6. full disk"
 MNT="$TMP/small"
 mkdir -p "$MNT"
@@ -219,8 +220,15 @@ if mount -t tmpfs -o size=300k tmpfs "$MNT" 2>/dev/null; then
   [[ -e "$MNT/r/result.h5.part" ]] || fail "full disk: no result.h5.part"
   echo "  $(cat "$TMP/f.err")"
   umount "$MNT"
+  # a read-only file system: the directory itself, and one to create in it
+  mount -t tmpfs -o ro,size=16k tmpfs "$MNT"
+  set +e; "$EXE" run "$SCENE" --out "$MNT" "${SMALL[@]}" > "$TMP/f.log" 2>&1; rc=$?; set -e
+  refused "$TMP/f.log" $rc "cannot create the lock file .mpsquake.lock (is the directory writable?): Read-only file system"
+  set +e; "$EXE" run "$SCENE" --out "$MNT/sub" "${SMALL[@]}" > "$TMP/f.log" 2>&1; rc=$?; set -e
+  refused "$TMP/f.log" $rc "cannot create the directory: Read-only file system"
+  umount "$MNT"
   MNT=""
-  echo "ok: full disk"
+  echo "ok: full disk, read-only file system"
 else
   echo "SKIP: full disk (cannot mount a small tmpfs here)"
 fi
