@@ -1,5 +1,12 @@
 // sim/output.cpp: the result files of `mpsquake run` (docs/result-files.md).
 //
+// One run per directory. The writer holds a result_folder (the directory's
+// flock, taken before any file is opened; sim/result_folder.cpp) and writes
+// receivers.csv.part, result.h5.part and result.xmf.part, each created new;
+// finish() of a completed run renames them, result.h5 last (commit() in
+// sim/output_impl.hpp). Whatever did not complete keeps the .part names.
+// Below, "result.h5" etc. stand for the files as written.
+//
 // Crash safety. Every append ends with the file's own flush: the CSV row goes
 // out in one write(2); result.h5 is H5Fflush'ed after each sample and each
 // snapshot; result.xmf is written to a temporary file and renamed over the
