@@ -18,6 +18,7 @@ part way plots what it wrote. Needs the Debian numpy and matplotlib
 (/usr/bin/python3); draws with the Agg backend, no display needed.
 """
 import argparse
+import re
 import os
 import sys
 
@@ -34,7 +35,8 @@ def read_receivers_csv(path):
         lines = [ln.strip() for ln in f if ln.strip() and not ln.lstrip().startswith("#")]
     if not lines:
         sys.exit(f"{path}: no header line")
-    header = lines[0].split(",")
+    # a unit in brackets after a name ("t [s]", "toe_ax [m/s2]") is not part of it
+    header = [re.sub(r"\s*\[[^\]]*\]\s*$", "", h.strip()) for h in lines[0].split(",")]
     if header[0] != "t" or len(header) % 2 != 1:
         sys.exit(f"{path}: expected a header t,<name>_ax,<name>_ay,...; got {lines[0]!r}")
     rows = []

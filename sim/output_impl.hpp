@@ -131,8 +131,9 @@ struct result_writer::impl {
     csv = std::fopen(csv_path.c_str(), "wx");  // never an existing file
     if (csv == nullptr)
       throw std::runtime_error(csv_path.string() + ": cannot create the file: " + errno_text(errno));
-    row = "t";
-    for (const receiver_point& r : receivers) row += "," + r.name + "_ax," + r.name + "_ay";
+    // the units in the header, in brackets (docs/result-files.md)
+    row = "t [s]";
+    for (const receiver_point& r : receivers) row += "," + r.name + "_ax [m/s2]," + r.name + "_ay [m/s2]";
     row += '\n';
     csv_write_row();
   }
@@ -325,6 +326,7 @@ struct result_writer::impl {
     const std::size_t nr = receivers.size();
     h5_id rg = checked(H5Gcreate2(root, "receivers", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                        H5Gclose, h5_path, "cannot create group /receivers");
+    if (!info.receiver_filter.empty()) attr_string(rg.get(), "filter", info.receiver_filter);
     {
       std::vector<const char*> names;
       std::vector<double> xs, ys;

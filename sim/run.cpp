@@ -31,8 +31,9 @@ template <class Real>
 std::unique_ptr<result_writer> detail::open_result_writer(
     const scene& sc, std::shared_ptr<result_folder> dir, const model<Real>& m, const std::string& kernels,
     unsigned threads, double dt, double dt_limit, const std::vector<receiver_point>& rpts,
-    const std::vector<std::size_t>& real) {
+    const std::vector<std::size_t>& real, const std::string& receiver_filter) {
   run_info info;
+  info.receiver_filter = receiver_filter;
   info.scene_name = sc.name;
   info.scene_path = sc.path.string();
   info.scene_text = sc.text;
@@ -57,10 +58,12 @@ std::unique_ptr<result_writer> detail::open_result_writer(
 }
 template std::unique_ptr<result_writer> detail::open_result_writer<float>(
     const scene&, std::shared_ptr<result_folder>, const model<float>&, const std::string&, unsigned, double,
-    double, const std::vector<receiver_point>&, const std::vector<std::size_t>&);
+    double, const std::vector<receiver_point>&, const std::vector<std::size_t>&,
+    const std::string&);
 template std::unique_ptr<result_writer> detail::open_result_writer<double>(
     const scene&, std::shared_ptr<result_folder>, const model<double>&, const std::string&, unsigned, double,
-    double, const std::vector<receiver_point>&, const std::vector<std::size_t>&);
+    double, const std::vector<receiver_point>&, const std::vector<std::size_t>&,
+    const std::string&);
 
 run_result run_scene(const scene& sc, const run_options& opt) {
   simulation_options so;

@@ -19,6 +19,7 @@ std::unique_ptr<result_writer> open_result_writer(const scene& sc, std::shared_p
                                                   const model<Real>& m, const std::string& kernels,
                                                   unsigned threads, double dt, double dt_limit,
                                                   const std::vector<receiver_point>& rpts,
-                                                  const std::vector<std::size_t>& real);
+                                                  const std::vector<std::size_t>& real,
+                                                  const std::string& receiver_filter);
 
 }  // namespace mpsquake::detail

@@ -21,7 +21,7 @@
 #include "mpsquake/solver.hpp"
 #include "run_internal.hpp"
 #include "simulation_impl.hpp"
-#include "receiver_filter.hpp"
+#include "receiver_set.hpp"
 #include "steppers.hpp"
 
 namespace mpsquake {
@@ -42,11 +42,8 @@ struct typed_impl final : simulation::impl {
   std::vector<std::int32_t> rid;
   std::size_t collapse_r = std::size_t(-1);
   std::shared_ptr<const motion> table;
-  std::vector<double> u_static, vb, acc, vel, disp;
-  // receivers of a radius: the particles averaged (identities; empty: the one)
-  std::vector<std::vector<std::int32_t>> around;
-  std::unique_ptr<detail::lowpass_decimator> filt;  // output.receiver_filter = "lowpass"
-  std::vector<double> step_vals, filtered;
+  detail::receiver_set<Real> rec;  // the receivers and their records
+  std::vector<double> u_static;    // the receivers' particles' u in the static state
   // snapshots
   std::vector<std::size_t> real;    ///< storage index of each real particle, in identity order
   std::vector<std::int32_t> pos_of; ///< storage index -> position in `real`
@@ -102,13 +99,10 @@ struct typed_impl final : simulation::impl {
       if (rs.name == sc.collapse.receiver) collapse_r = r;
     }
     const std::size_t R = rid.size();
-    set_up_receivers();
+    if (sc.container.enabled) rec.table = table = sc.container.table_x;
+    rec.rid = rid;
+    res.receivers.filter = rec.set_up(sc, m, per_sample, res.dt);
     u_static.assign(2 * R, 0);
-    vb.assign(2 * R, 0);
-    acc.assign(2 * R, 0);
-    vel.assign(2 * R, 0);
-    disp.assign(2 * R, 0);
-    if (sc.container.enabled) table = sc.container.table_x;
     collapse_report& rep = res.collapse;
     rep.threshold = sc.collapse.threshold_m;
     rep.receiver = sc.collapse.receiver;
@@ -166,7 +160,7 @@ struct typed_impl final : simulation::impl {
       rpts.push_back({res.receivers.names[r], res.receivers.at[r].x, res.receivers.at[r].y});
     index_real();
     out = detail::open_result_writer(sc, std::move(dir), m, res.kernels, ex->concurrency(), res.dt,
-                                     res.limit.dt_limit, rpts, real);
+                                     res.limit.dt_limit, rpts, real, res.receivers.filter);
   }
 
   particle_state_view particles() const override {
@@ -331,60 +325,7 @@ struct typed_impl final : simulation::impl {
     stage_wall = clock_type::now();
   }
 
-  // The particles of receivers with a radius, and the filter.
-  void set_up_receivers() {
-    around.assign(rid.size(), {});
-    for (std::size_t r = 0; r < rid.size(); ++r) {
-      const double rad = sc.receivers[r].radius;
-      if (!(rad > 0)) continue;
-      const std::size_t c = pidx(r);
-      for (std::size_t i = 0; i < m.n; ++i)
-        if (std::hypot(m.x0[i] - m.x0[c], m.y0[i] - m.y0[c]) <= rad * (1 + 1e-12))
-          around[r].push_back(m.id[i]);
-      std::sort(around[r].begin(), around[r].end());  // a fixed order of summation
-    }
-    if (sc.filter == receiver_filter::lowpass) {
-      const double cutoff = sc.filter_cutoff_hz > 0 ? sc.filter_cutoff_hz : 0.4 / sc.sample_dt;
-      filt = std::make_unique<detail::lowpass_decimator>(6 * rid.size(), per_sample, res.dt, cutoff);
-      res.receivers.filter = filt->describe();
-    } else {
-      res.receivers.filter = "none (the value at each sample)";
-    }
-  }
-  // The mean over a receiver's particles of f(storage index) (the one particle
-  // without a radius).
-  template <class F>
-  double mean_over(std::size_t r, F&& f) const {
-    if (around[r].empty()) return f(pidx(r));
-    double sum = 0;
-    for (std::int32_t id : around[r]) sum += f(std::size_t(m.index_of_id[std::size_t(id)]));
-    return sum / double(around[r].size());
-  }
-  void sample_before(double tn) {
-    const auto s = m.state();
-    for (std::size_t r = 0; r < rid.size(); ++r) {
-      vb[2 * r] = mean_over(r, [&](std::size_t i) { return double(m.vx[i]); });
-      vb[2 * r + 1] = mean_over(r, [&](std::size_t i) { return double(m.vy[i]); });
-      // absolute: relative to the table + the table's (in the table's frame)
-      const double ux = mean_over(r, [&](std::size_t i) { return double(s.ux[i]); });
-      disp[2 * r] = table ? ux + table->displacement(tn) : ux;
-      disp[2 * r + 1] = mean_over(r, [&](std::size_t i) { return double(s.uy[i]); });
-    }
-  }
-  // a = (v^{n+1/2} - v^{n-1/2}) / dt, v their mean, at t_n
-  void measure_after(double tn) {
-    const double dt = res.dt;
-    const double at = table ? table->acceleration(tn) : 0.0;
-    const double vt = table ? table->velocity(tn) : 0.0;
-    for (std::size_t r = 0; r < rid.size(); ++r) {
-      const double vx = mean_over(r, [&](std::size_t i) { return double(m.vx[i]); });
-      const double vy = mean_over(r, [&](std::size_t i) { return double(m.vy[i]); });
-      acc[2 * r] = table ? (vx - vb[2 * r]) / dt + at : (vx - vb[2 * r]) / dt;
-      acc[2 * r + 1] = (vy - vb[2 * r + 1]) / dt;
-      vel[2 * r] = table ? 0.5 * (vx + vb[2 * r]) + vt : 0.5 * (vx + vb[2 * r]);
-      vel[2 * r + 1] = 0.5 * (vy + vb[2 * r + 1]);
-    }
-  }
+  // the sink of the receivers' samples
   void record(double t, std::span<const double> a, std::span<const double> v, std::span<const double> d) {
     receiver_history& rh = res.receivers;
     rh.t.push_back(t);
@@ -393,28 +334,9 @@ struct typed_impl final : simulation::impl {
     rh.disp.insert(rh.disp.end(), d.begin(), d.end());
     if (out) out->add_sample(t, a, v, d);
   }
-  void sample_after(double tn) {
-    measure_after(tn);
-    record(tn, acc, vel, disp);
-  }
-  // With the filter: every step into it, the samples out as their windows fill.
-  void filter_step(double tn) {
-    measure_after(tn);
-    const std::size_t R2 = 2 * rid.size();
-    step_vals.resize(3 * R2);
-    std::copy(acc.begin(), acc.end(), step_vals.begin());
-    std::copy(vel.begin(), vel.end(), step_vals.begin() + long(R2));
-    std::copy(disp.begin(), disp.end(), step_vals.begin() + long(2 * R2));
-    filt->push(step_vals.data());
-    while (filt->ready()) emit_filtered();
-  }
-  void emit_filtered() {
-    const std::size_t R2 = 2 * rid.size();
-    filtered.resize(3 * R2);
-    const double t = double(filt->next() * per_sample) * res.dt;
-    filt->pop(filtered.data());
-    const std::span<const double> f(filtered);
-    record(t, f.subspan(0, R2), f.subspan(R2, R2), f.subspan(2 * R2, R2));
+  auto sink() {
+    return [this](double t, std::span<const double> a, std::span<const double> v,
+                  std::span<const double> d) { record(t, a, v, d); };
   }
 
   void progress_line() {
@@ -444,7 +366,7 @@ struct typed_impl final : simulation::impl {
   void end_run(bool stopped) {
     over = true;
     interrupted = stopped;
-    while (filt && filt->pending()) emit_filtered();  // the last samples: the window that exists
+    rec.flush(sink());  // the filter's last samples: the part of their window that exists
     const stepper_counts c = st.counts();
     if (res.collapse.collapse_stage == 0) record_broken();
     res.broken = c.broken;
@@ -471,15 +393,9 @@ struct typed_impl final : simulation::impl {
       return false;
     }
     const double tn = double(n) * dt;
-    if (filt) {
-      sample_before(tn);
-      st.step();
-      filter_step(tn);
-    } else {
-      if (sample) sample_before(tn);
-      st.step();
-      if (sample) sample_after(tn);
-    }
+    if (sample || rec.filt) rec.before(tn);
+    st.step();
+    rec.after(tn, sample, sink());
     if (opt.progress) progress_line();
     if (++n > total) {
       end_run(false);
@@ -500,12 +416,11 @@ struct typed_impl final : simulation::impl {
     a.vec(ids);
     if (ids != rid) a.fail("the receivers' particles differ from those of the scene rebuilt here");
     a.vec(u_static);
-    a.vec(vb);
-    if (filt) filt->io(a);
+    rec.io(a);
     a.size(next_stage);
     a.size(stage_first);
     if (a.reading()) {
-      if (u_static.size() != 2 * rid.size() || vb.size() != 2 * rid.size() ||
+      if (u_static.size() != 2 * rid.size() || rec.vb.size() != 2 * rid.size() ||
           next_stage > stage_step.size())
         a.fail("the receivers' or stages' state does not fit the scene");
       index_real();  // the particles may have been re-sorted

@@ -21,6 +21,7 @@ not finite; --bound NAME=X (repeatable) does the same for one receiver
 """
 
 import argparse
+import re
 import json
 import math
 import sys
@@ -31,7 +32,8 @@ import numpy as np
 def read_csv(path):
     with open(path) as f:
         lines = [ln for ln in f if ln.strip() and not ln.lstrip().startswith("#")]
-    header = [h.strip() for h in lines[0].split(",")]
+    # a unit in brackets after a name ("t [s]", "toe_ax [m/s2]") is not part of it
+    header = [re.sub(r"\s*\[[^\]]*\]\s*$", "", h.strip()) for h in lines[0].split(",")]
     if header[0] != "t":
         sys.exit(f"compare: {path}: first column must be t, got {header[0]!r}")
     data = np.array([[float(x) for x in ln.split(",")] for ln in lines[1:]])

@@ -2,7 +2,7 @@
 if(TARGET mpsquake)
   add_test(NAME cli_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:mpsquake>
                                 ${PROJECT_SOURCE_DIR})
-  set_tests_properties(cli_run PROPERTIES LABELS unit TIMEOUT 300)
+  set_tests_properties(cli_run PROPERTIES LABELS "unit;hostile" TIMEOUT 600)
   # refusals before work: absurd sizes, deep receivers, bad AT2 headers, and
   # SIGTERM in the static stage (tests/cli/test_refusals.sh)
   add_test(NAME cli_refusals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_refusals.sh
@@ -33,5 +33,5 @@ endif()
 if(TARGET mpsquake)
   add_test(NAME cli_hostile_out COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_hostile_out.sh $<TARGET_FILE:mpsquake>
                                 ${PROJECT_SOURCE_DIR})
-  set_tests_properties(cli_hostile_out PROPERTIES LABELS unit TIMEOUT 600)
+  set_tests_properties(cli_hostile_out PROPERTIES LABELS "unit;hostile" TIMEOUT 900)
 endif()

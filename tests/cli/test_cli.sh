@@ -18,7 +18,7 @@ fail() { echo "FAIL: $*"; exit 1; }
 for f in receivers.csv result.h5 result.xmf receivers.png; do
   [[ -s "$TMP/a/$f" ]] || fail "missing $f"
 done
-head -1 "$TMP/a/receivers.csv" | grep -qx 't,surface_ax,surface_ay' || fail "receivers.csv header: $(head -1 "$TMP/a/receivers.csv")"
+head -1 "$TMP/a/receivers.csv" | grep -qxF 't [s],surface_ax [m/s2],surface_ay [m/s2]' || fail "receivers.csv header: $(head -1 "$TMP/a/receivers.csv")"
 rows=$(grep -vc '^[#t]' "$TMP/a/receivers.csv")
 [[ $rows -eq 201 ]] || fail "receivers.csv: expected 201 samples (0 to 1 s every 5 ms), got $rows"
 /usr/bin/python3 - "$TMP/a/result.h5" <<'PY' || fail "result.h5 check"

@@ -398,8 +398,9 @@ std::vector<std::string> split(const std::string& s, char sep) {
 }
 
 std::string expected_header() {
-  std::string h = "t";
-  for (const receiver_point& r : test_receivers()) h += "," + r.name + "_ax," + r.name + "_ay";
+  std::string h = "t [s]";
+  for (const receiver_point& r : test_receivers())
+    h += "," + r.name + "_ax [m/s2]," + r.name + "_ay [m/s2]";
   return h;
 }
 

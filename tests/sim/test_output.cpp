@@ -204,7 +204,7 @@ TEST_CASE("a run without receivers or snapshots", "[output]") {
     done.completed = true;
     w.finish(done);
   }
-  CHECK(slurp(dir / "receivers.csv") == "t\n0\n0.01\n0.02\n");
+  CHECK(slurp(dir / "receivers.csv") == "t [s]\n0\n0.01\n0.02\n");
   CHECK(!fs::exists(dir / "result.xmf"));  // written with the first snapshot
   CHECK(!fs::exists(dir / "result.xmf.part"));
   h5_file f(dir / "result.h5");

@@ -46,6 +46,9 @@ struct run_info {
   double dt = 0;                ///< time step used (s)
   double dt_limit = 0;          ///< estimated stable step (s)
   std::size_t particles = 0;
+  /// How the receiver records were decimated (receiver_history::filter):
+  /// the /receivers attribute `filter`.
+  std::string receiver_filter;
 };
 
 struct run_stats {
