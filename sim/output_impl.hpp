@@ -265,36 +265,9 @@ struct result_writer::impl {
     attr_scalar(root, "completed", H5T_STD_I8LE, H5T_NATIVE_INT8, std::int8_t(s.completed ? 1 : 0));
   }
 
-  void create_h5(const run_info& info, std::span<const std::int32_t> id, std::span<const double> x0,
-                 std::span<const double> y0, std::span<const std::int32_t> material) {
-    h5_id fcpl = checked(H5Pcreate(H5P_FILE_CREATE), H5Pclose, h5_path, "cannot create the file");
-    // No reuse of freed space: see the crash-safety note at the top.
-    checked(H5Pset_file_space_strategy(fcpl.get(), H5F_FSPACE_STRATEGY_NONE, 0, 1), h5_path,
-            "cannot create the file");
-    // B-tree nodes that do not split as the file grows (see the top).
-    checked(H5Pset_sym_k(fcpl.get(), 16, group_leaf_k), h5_path, "cannot create the file");
-    checked(H5Pset_istore_k(fcpl.get(), chunk_btree_k), h5_path, "cannot create the file");
-    file = checked(H5Fcreate(h5_path.c_str(), H5F_ACC_EXCL, fcpl.get(), H5P_DEFAULT), H5Fclose,
-                   h5_path, "cannot create the file");
-
-    const hid_t root = file.get();
-    attr_string(root, "format", "mpsquake result 1 (docs/result-files.md)");
-    attr_string(root, "created", utc_now());
-    attr_string(root, "scene_name", info.scene_name);
-    attr_string(root, "scene_path", info.scene_path);
-    attr_string(root, "scene_text", info.scene_text);
-    attr_string(root, "overrides", info.overrides);
-    attr_string(root, "revision", info.revision.empty() ? std::string("unknown") : info.revision);
-    attr_string(root, "precision", info.precision);
-    attr_string(root, "kernels", info.kernels);
-    attr_scalar(root, "threads", H5T_STD_U32LE, H5T_NATIVE_UINT32, std::uint32_t(info.threads));
-    attr_double(root, "D", info.D);
-    attr_double(root, "dt", info.dt);
-    attr_double(root, "dt_limit", info.dt_limit);
-    attr_count(root, "particles", n);
-    write_stats(run_stats{});  // "interrupted" until finish() says otherwise
-
-    // /particles: fixed, in the order of every snapshot
+  // /particles: fixed, in the order of every snapshot
+  void write_particles(hid_t root, std::span<const std::int32_t> id, std::span<const double> x0,
+                       std::span<const double> y0, std::span<const std::int32_t> material) {
     h5_id particles = checked(H5Gcreate2(root, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                               H5Gclose, h5_path, "cannot create group /particles");
     write_fixed(particles.get(), "id", H5T_STD_I32LE, H5T_NATIVE_INT32, id.data(), n);
@@ -322,7 +295,10 @@ struct result_writer::impl {
       write_fixed(particles.get(), "vertex", H5T_STD_I32LE, H5T_NATIVE_INT32, vertex.data(), n);
     }
 
-    // /receivers
+  }
+
+  // /receivers: names, positions, and the histories (extendable)
+  void create_receivers(hid_t root, const run_info& info) {
     const std::size_t nr = receivers.size();
     h5_id rg = checked(H5Gcreate2(root, "receivers", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                        H5Gclose, h5_path, "cannot create group /receivers");
@@ -355,6 +331,41 @@ struct result_writer::impl {
     // the histories
     receivers_t = create_series(rg.get(), "t", {}, 8192);
     units(receivers_t.get(), "s");
+
+  }
+
+  void create_h5(const run_info& info, std::span<const std::int32_t> id, std::span<const double> x0,
+                 std::span<const double> y0, std::span<const std::int32_t> material) {
+    h5_id fcpl = checked(H5Pcreate(H5P_FILE_CREATE), H5Pclose, h5_path, "cannot create the file");
+    // No reuse of freed space: see the crash-safety note at the top.
+    checked(H5Pset_file_space_strategy(fcpl.get(), H5F_FSPACE_STRATEGY_NONE, 0, 1), h5_path,
+            "cannot create the file");
+    // B-tree nodes that do not split as the file grows (see the top).
+    checked(H5Pset_sym_k(fcpl.get(), 16, group_leaf_k), h5_path, "cannot create the file");
+    checked(H5Pset_istore_k(fcpl.get(), chunk_btree_k), h5_path, "cannot create the file");
+    file = checked(H5Fcreate(h5_path.c_str(), H5F_ACC_EXCL, fcpl.get(), H5P_DEFAULT), H5Fclose,
+                   h5_path, "cannot create the file");
+
+    const hid_t root = file.get();
+    attr_string(root, "format", "mpsquake result 1 (docs/result-files.md)");
+    attr_string(root, "created", utc_now());
+    attr_string(root, "scene_name", info.scene_name);
+    attr_string(root, "scene_path", info.scene_path);
+    attr_string(root, "scene_text", info.scene_text);
+    attr_string(root, "overrides", info.overrides);
+    attr_string(root, "revision", info.revision.empty() ? std::string("unknown") : info.revision);
+    attr_string(root, "precision", info.precision);
+    attr_string(root, "kernels", info.kernels);
+    attr_scalar(root, "threads", H5T_STD_U32LE, H5T_NATIVE_UINT32, std::uint32_t(info.threads));
+    attr_double(root, "D", info.D);
+    attr_double(root, "dt", info.dt);
+    attr_double(root, "dt_limit", info.dt_limit);
+    attr_count(root, "particles", n);
+    write_stats(run_stats{});  // "interrupted" until finish() says otherwise
+
+    // in this order (a flush writes metadata in address order; see the top)
+    write_particles(root, id, x0, y0, material);
+    create_receivers(root, info);
 
     {
       // a local heap for the names of 8192 snapshots, never moved
