@@ -28,6 +28,7 @@
 
 #include "mpsquake/sim/result_folder.hpp"
 #include "mpsquake/sim/run.hpp"
+#include "mpsquake/sim/run_estimate.hpp"
 #include "mpsquake/verification.hpp"
 
 #ifndef MPSQUAKE_VERSION
@@ -74,7 +75,7 @@ void check_threads(unsigned threads) {
 
 int run_file(const std::string& file, const std::string& out, const std::vector<std::string>& sets,
              unsigned threads, const std::string& isa_s, bool plots, bool quiet, bool overwrite,
-             const char* argv0) {
+             bool limits, const char* argv0) {
   // the result directory and the scene are checked before any work: an
   // empty --out, a file in its place, a directory in use or holding another
   // run's files are refused here (result_folder), in well under a second
@@ -89,7 +90,11 @@ int run_file(const std::string& file, const std::string& out, const std::vector<
       throw std::runtime_error("--out " + out + ": exists and is not a directory");
   }
   const scene sc = load_scene(file, sets);
+  // what the run will cost, before the folder is taken: a refusal must not
+  // cost an earlier run its files (--overwrite removes them when it takes it)
+  if (limits) check_fits(estimate_run(sc), sc, machine_limits(out));
   run_options o;
+  o.check_limits = limits;
   o.threads = threads;
   o.kernels = parse_isa(isa_s);
   o.out = out;
@@ -211,7 +216,7 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "run a scene file (TOML) and write its results");
   std::string scene_file, out_dir;
   std::vector<std::string> sets;
-  bool no_plots = false, quiet = false, overwrite = false;
+  bool no_plots = false, quiet = false, overwrite = false, no_limits = false;
   run->add_option("scene", scene_file, "scene file (TOML)")->required();
   run->add_option("--out", out_dir, "result directory")->required();
   run->add_option("--set", sets, "override a scene value: key=value (dotted TOML path)");
@@ -221,6 +226,8 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet", quiet, "no progress lines");
   run->add_flag("--overwrite", overwrite,
                 "replace the files of an earlier run in --out (without it such a directory is refused)");
+  run->add_flag("--no-limits", no_limits,
+                "run even when the estimate (memory, steps, output size) exceeds this machine's limits");
   CLI11_PARSE(app, argc, argv);
   if (!*run && !*info && !*waves) {  // no subcommand: the help, not a run
     std::printf("%s", app.help().c_str());
@@ -228,7 +235,8 @@ int main(int argc, char** argv) {
   }
   check_threads(threads);
   try {
-    if (*run) return run_file(scene_file, out_dir, sets, threads, isa_s, !no_plots, quiet, overwrite, argv[0]);
+    if (*run) return run_file(scene_file, out_dir, sets, threads, isa_s, !no_plots, quiet, overwrite,
+                              !no_limits, argv[0]);
     if (*info) {
       std::printf("instruction sets:");
       for (isa i : available_isas()) std::printf(" %s", std::string(isa_name(i)).c_str());

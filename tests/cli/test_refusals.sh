@@ -41,6 +41,28 @@ grep -q "GB of memory" "$TMP/tiny_D.log" || fail "tiny_D: no memory estimate in 
 refused deep_receiver "receivers[0].x: expected a receiver on the surface" "$WS" \
   --set receivers.0.x=60 --set receivers.0.y=20
 
+# a refusal costs an earlier run nothing, even with --overwrite (the
+# estimate is checked before the folder is taken)
+"$EXE" run "$SRC/cases/wave-slope.toml" --out "$TMP/done" --set lattice.D=8 --set run.duration_s=0.5 \
+  --no-plots > "$TMP/done.log" 2>&1 || { cat "$TMP/done.log"; fail "a small run failed"; }
+before=$(cd "$TMP/done" && md5sum receivers.csv result.h5 result.xmf)
+rc=0
+"$EXE" run "$SRC/cases/wave-slope.toml" --out "$TMP/done" --overwrite --set run.duration_s=1e9 \
+  --no-plots > "$TMP/done2.log" 2>&1 || rc=$?
+[[ $rc -eq 2 ]] || { cat "$TMP/done2.log"; fail "--overwrite with 1e9 s: exit $rc, expected 2"; }
+grep -q "run.duration_s" "$TMP/done2.log" || { cat "$TMP/done2.log"; fail "--overwrite refusal lacks the key"; }
+after=$(cd "$TMP/done" && md5sum receivers.csv result.h5 result.xmf)
+[[ "$before" == "$after" ]] || fail "a refused --overwrite run changed the earlier results"
+echo "ok: a refused --overwrite run left the earlier results as they were"
+
+# --no-limits runs what the estimate refuses (stopped here after it has started)
+rc=0
+timeout -s TERM 4 "$EXE" run "$WS" --out "$TMP/nolimits" --no-limits --no-plots --set lattice.D=8 \
+  --set run.duration_s=1e9 > "$TMP/nolimits.log" 2>&1 || rc=$?
+[[ $rc -ne 2 ]] || { cat "$TMP/nolimits.log"; fail "--no-limits: still refused"; }
+grep -q "estimate:" "$TMP/nolimits.log" || { cat "$TMP/nolimits.log"; fail "--no-limits: no estimate printed"; }
+echo "ok: --no-limits starts the run (exit $rc after the timeout)"
+
 # an AT2 header asking for 1e12 values is refused at its line 4
 mkdir -p "$TMP/rec"
 printf 'PEER NGA STRONG MOTION DATABASE RECORD\nTEST\nACCELERATION TIME SERIES IN UNITS OF G\nNPTS= 1000000000000, DT= .0050 SEC\n 0.1 0.2 0.3\n' \
