@@ -8,8 +8,10 @@
 # plots go to results/wave-slope-D<D>/ for the D actually used
 # (results/wave-slope-D4/ by default, results/wave-slope-D2/ with
 # --set lattice.D=2), unless --out is given. Extra arguments go to
-# `mpsquake run`: a folder holding an earlier run's results is refused
-# unless --overwrite is among them (docs/result-files.md).
+# `mpsquake run`. The default folder is the main job's own: a second main
+# job replaces its results (and says so); a folder given with --out that
+# holds an earlier run's results is refused unless --overwrite is among them
+# (docs/result-files.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -41,7 +43,15 @@ fi
 Dname=$(awk -v d="$D" 'BEGIN { if (d ~ /^[0-9]*\.?[0-9]+([eE][-+]?[0-9]+)?$/) printf "%g", d; else print d }')
 Dname=${Dname//[^A-Za-z0-9.+-]/_}
 if ((!out_given)); then
-  args+=(--out "results/wave-slope-D${Dname}")
+  # the main job's own folder (git ignores results/): running the main job
+  # again replaces its earlier results, and says so; a run still going there
+  # is refused (the folder's lock)
+  dir="results/wave-slope-D${Dname}"
+  args+=(--out "$dir")
+  if [[ -e $dir/result.h5 || -e $dir/result.h5.part ]]; then
+    echo "main-job: replacing the earlier main job's results in $dir/"
+    args+=(--overwrite)
+  fi
 fi
 
 bash scripts/deps.sh program
