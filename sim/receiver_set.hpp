@@ -55,7 +55,10 @@ struct receiver_set {
       std::sort(around[r].begin(), around[r].end());  // a fixed order of summation
     }
     if (sc.filter != receiver_filter::lowpass) return "none (the value at each sample)";
-    const double cutoff = sc.filter_cutoff_hz > 0 ? sc.filter_cutoff_hz : 0.4 / sc.sample_dt;
+    // the records' interval as run (per_sample steps of dt: sample_dt, unless
+    // a test scales the step after it was chosen)
+    const double T = double(per_sample) * dt;
+    const double cutoff = sc.filter_cutoff_hz > 0 ? std::min(sc.filter_cutoff_hz, 0.475 / T) : 0.4 / T;
     filt = std::make_unique<lowpass_decimator>(6 * R, per_sample, dt, cutoff);
     return filt->describe();
   }
