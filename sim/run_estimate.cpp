@@ -102,8 +102,11 @@ run_estimate estimate_run(const scene& sc, double dt) {
   const double R = double(sc.receivers.size());
   // receivers: t + 3 vectors x 2 components, HDF5 f8 and CSV text (~13 B a value)
   const double per_sample = 8 * (1 + 6 * R) + 13 * (1 + 6 * R);
-  // snapshots: 9 float32 fields per particle, plus broken bonds (int32 pairs, up to 6 a particle)
-  const double per_snapshot = e.particles * (9 * 4 + (failure ? 6 * 8 : 0));
+  // snapshots: 9 float32 fields and xyz (3 float32) per particle, the XDMF
+  // text and the HDF5 objects (32 kB: the main job at D = 4 m writes 52.1 MB
+  // for 61 snapshots of 16,820 particles), plus broken bonds (int32 pairs, up
+  // to 6 a particle)
+  const double per_snapshot = e.particles * (12 * 4 + (failure ? 6 * 8 : 0)) + 32768;
   e.output_bytes = e.samples * per_sample + e.snapshots * per_snapshot + e.particles * 24 + 1e5;
   const double basis = 3 * e.particles * dt_options{}.max_iterations * 4.0;
   e.memory_bytes = bytes_fixed +
@@ -145,7 +148,7 @@ void check_fits(const run_estimate& e, const scene& sc, const run_limits& lim) {
                                  : "lower run.duration_s or use a larger lattice.D"));
   }
   if (lim.output_bytes > 0 && e.output_bytes > lim.output_bytes) {
-    const double snap = e.snapshots * e.particles * 36;
+    const double snap = e.snapshots * e.particles * 48;
     throw scene_error(where + "the results would take about " + gb(e.output_bytes) + " (" +
                       sci(e.samples) + " receiver samples, " + sci(e.snapshots) + " snapshots of " +
                       sci(e.particles) + " particles), more than the " + gb(lim.output_bytes) +
