@@ -52,7 +52,7 @@ bool damped(const scene& sc) {
 
 std::string gb(double b) {
   char t[32];
-  std::snprintf(t, sizeof t, b < 1e9 ? "%.0f MB" : "%.3g GB", b < 1e9 ? b / 1e6 : b / 1e9);
+  std::snprintf(t, sizeof t, b < 1e9 ? "%.3g MB" : "%.3g GB", b < 1e9 ? b / 1e6 : b / 1e9);
   return t;
 }
 
@@ -123,8 +123,11 @@ run_limits machine_limits(const std::filesystem::path& out) {
     std::error_code ec;
     std::filesystem::path p = std::filesystem::absolute(out, ec);
     while (!p.empty() && !std::filesystem::exists(p, ec) && p != p.parent_path()) p = p.parent_path();
+    // (a read-only file system is left to the result folder's own check,
+    // which says so; its free space means nothing)
     struct statvfs v {};
-    if (!p.empty() && statvfs(p.c_str(), &v) == 0) l.output_bytes = double(v.f_bavail) * double(v.f_frsize);
+    if (!p.empty() && statvfs(p.c_str(), &v) == 0 && !(v.f_flag & ST_RDONLY))
+      l.output_bytes = double(v.f_bavail) * double(v.f_frsize);
   }
   return l;
 }

@@ -211,7 +211,16 @@ echo "6. full disk"
 MNT="$TMP/small"
 mkdir -p "$MNT"
 if mount -t tmpfs -o size=300k tmpfs "$MNT" 2>/dev/null; then
-  set +e; "$EXE" run "$SCENE" --out "$MNT/r" "${SMALL[@]}" --quiet > "$TMP/f.log" 2>"$TMP/f.err"; rc=$?; set -e
+  # the estimate (0.43 MB against 0.3 MB free) refuses it before any work,
+  # naming the key that drives the size, and writes nothing
+  set +e; "$EXE" run "$SCENE" --out "$MNT/e" "${SMALL[@]}" --quiet > "$TMP/e.log" 2>&1; rc=$?; set -e
+  [[ $rc -eq 2 ]] || { cat "$TMP/e.log"; fail "full disk estimate: exit $rc, expected 2"; }
+  grep -q "free where they go: use a larger output" "$TMP/e.log" || { cat "$TMP/e.log"; fail "full disk estimate: message"; }
+  [[ $(wc -l < "$TMP/e.log") -eq 1 ]] || { cat "$TMP/e.log"; fail "full disk estimate: refused after work began"; }
+  echo "  refused: $(cat "$TMP/e.log")"
+  [[ ! -e "$MNT/e" ]] || fail "full disk: the refused run created its folder"
+  # past the estimate (--no-limits) the disk fills while writing: one line
+  set +e; "$EXE" run "$SCENE" --out "$MNT/r" "${SMALL[@]}" --quiet --no-limits > "$TMP/f.log" 2>"$TMP/f.err"; rc=$?; set -e
   [[ $rc -eq 2 ]] || { cat "$TMP/f.err"; fail "full disk: exit $rc, expected 2"; }
   [[ $(wc -l < "$TMP/f.err") -eq 1 ]] || { cat "$TMP/f.err"; fail "full disk: more than one line on stderr"; }
   grep -qE "^mpsquake: error: $MNT/r/(result.h5|receivers.csv|result.xmf)[a-z.]*: .*: No space left on device$" "$TMP/f.err" ||
