@@ -9,7 +9,7 @@
 //       pressure_force_integrate_pass
 //   BM_ElasticStep/<real>/<threads>               elastic_solver::step() (best isa)
 //   BM_ElasticStepNoGraph/double/<threads>        the same without the flow graph (diagnostic)
-//   BM_SceneStep/<elastic|boundary|damping|both>/<real>/<threads>
+//   BM_SceneStep/<elastic|boundary|damping|both|damping-bond>/<real>/<threads>
 //                                                 the wave-slope step with the viscous base
 //       (2E Ricker input) and/or the Table-1 Rayleigh damping: what each costs per step
 //   BM_ElasticStepLayout/<storage>/double/<threads>  the step on the general / lattice
@@ -381,12 +381,13 @@ void BM_ElasticStep(benchmark::State& st, unsigned threads) {
 // All variants run the same dt (below the damped limit); the cost per step is
 // what differs.
 template <class Real>
-void BM_SceneStep(benchmark::State& st, bool boundary, bool damping, unsigned threads) {
+void BM_SceneStep(benchmark::State& st, bool boundary, bool damping, unsigned threads,
+                  rayleigh_form form = rayleigh_form::particle) {
   model<Real> m = base_model<Real>();
   if (damping) {
     const double h[3] = {0.07, 0.03, 0.03};
     for (std::size_t k = 0; k < 3; ++k) m.materials[k].damping = h[k];
-    m.set_rayleigh(2, 8);
+    m.set_rayleigh(2, 8, form);
   }
   std::vector<viscous_boundary> vb;
   if (boundary) {
@@ -608,13 +609,15 @@ void register_all() {
   }
   for (unsigned t : {1u, 2u})
     for (const char* prec : {"float", "double"})
-      for (int v = 0; v < 4; ++v) {
-        const char* vn[] = {"elastic", "boundary", "damping", "both"};
+      for (int v = 0; v < 5; ++v) {
+        // damping-bond: the damping with rayleigh.form = "bond"
+        const char* vn[] = {"elastic", "boundary", "damping", "both", "damping-bond"};
         const bool b = v == 1 || v == 3, d = v >= 2;
+        const rayleigh_form f = v == 4 ? rayleigh_form::bond : rayleigh_form::particle;
         const std::string name = std::string("BM_SceneStep/") + vn[v] + "/" + prec + "/" + std::to_string(t);
         common(std::string(prec) == "float"
-                   ? benchmark::RegisterBenchmark(name.c_str(), BM_SceneStep<float>, b, d, t)
-                   : benchmark::RegisterBenchmark(name.c_str(), BM_SceneStep<double>, b, d, t),
+                   ? benchmark::RegisterBenchmark(name.c_str(), BM_SceneStep<float>, b, d, t, f)
+                   : benchmark::RegisterBenchmark(name.c_str(), BM_SceneStep<double>, b, d, t, f),
                benchmark::kMicrosecond);
       }
 }

@@ -176,6 +176,24 @@ void pressure_force_integrate_damped_pass(isa i, const neighbour_view<Real>& nv,
 }
 
 template <class Real>
+void bond_damped_pass(isa i, const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                      const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
+                      const force_view<Real>& f, const damping_view<Real>& d, std::size_t begin,
+                      std::size_t end) {
+  detail::table_for<Real>(i).bond_damped(nv, mv, s, pc, p, f, d, begin, end);
+}
+
+template <class Real>
+void pressure_force_integrate_bond_damped_pass(
+    isa i, const neighbour_view<Real>& nv, const material_view<Real>& mv, const state_view<Real>& s,
+    const pair_coeffs<Real>& pc, const Real* p, const force_view<Real>& f, const damping_view<Real>& d,
+    const velocity_view<Real>& v, const state_out<Real>& o, const step_params<Real>& sp,
+    std::size_t begin, std::size_t end) {
+  detail::table_for<Real>(i).pressure_integrate_bond_damped(nv, mv, s, pc, p, f, d, v, o, sp,
+                                                            begin, end);
+}
+
+template <class Real>
 void boundary_save(const boundary_view<Real>& b, const velocity_view<Real>& v) {
   for (std::size_t k = 0; k < b.count; ++k) {
     const std::size_t i = std::size_t(b.index[k]);
@@ -227,6 +245,15 @@ void boundary_apply(const boundary_view<Real>& b, const material_view<Real>& mv,
       const pair_coeffs<R>&, const R*, const force_view<R>&, const velocity_view<R>&,           \
       const state_out<R>&, const step_params<R>&, const force_view<R>&, std::size_t, std::size_t); \
   template void pressure_force_integrate_damped_pass<R>(                                        \
+      isa, const neighbour_view<R>&, const material_view<R>&, const state_view<R>&,             \
+      const pair_coeffs<R>&, const R*, const force_view<R>&, const damping_view<R>&,            \
+      const velocity_view<R>&, const state_out<R>&, const step_params<R>&, std::size_t,         \
+      std::size_t);                                                                             \
+  template void bond_damped_pass<R>(isa, const neighbour_view<R>&, const material_view<R>&,     \
+                                    const state_view<R>&, const pair_coeffs<R>&, R*,            \
+                                    const force_view<R>&, const damping_view<R>&, std::size_t,  \
+                                    std::size_t);                                               \
+  template void pressure_force_integrate_bond_damped_pass<R>(                                   \
       isa, const neighbour_view<R>&, const material_view<R>&, const state_view<R>&,             \
       const pair_coeffs<R>&, const R*, const force_view<R>&, const damping_view<R>&,            \
       const velocity_view<R>&, const state_out<R>&, const step_params<R>&, std::size_t,         \

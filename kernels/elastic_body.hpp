@@ -271,6 +271,30 @@ struct elastic_body {
     advance_to(s, v, o, dt, i, vx, vy, om);
   }
 
+  // The bond form (damping_view): the stiffness part from the difference of
+  // g_beta (the damping model's restoring force, gx, gy, gq) between this
+  // step and the previous one (d.prev, replaced), F_d = F + (g_beta^n -
+  // g_beta^{n-1}) / dt; the mass part as in advance_damped.
+  MPSQUAKE_ALWAYS_INLINE static void advance_damped_bond(
+      const material_view<Real>& mv, const state_view<Real>& s, const damping_view<Real>& d,
+      const velocity_view<Real>& v, const state_out<Real>& o, const B& dt, std::size_t i,
+      const B& fx, const B& fy, const B& tq, const B& gx, const B& gy, const B& gq) {
+    const B one = P::set1(Real(1)), half = P::set1(Real(0.5));
+    const B ha = half * (P::load(d.alpha + i) * dt);
+    const B keep = (one - ha) / (one + ha);
+    const B gain = dt / (one + ha);
+    const B dx = fx + (gx - P::load(d.prev.fx + i)) / dt;
+    const B dy = fy + (gy - P::load(d.prev.fy + i)) / dt;
+    const B dq = tq + (gq - P::load(d.prev.tq + i)) / dt;
+    P::store(d.prev.fx + i, gx);
+    P::store(d.prev.fy + i, gy);
+    P::store(d.prev.tq + i, gq);
+    const B vx = keep * P::load(v.vx + i) + gain * (dx * P::load(mv.inv_m + i));
+    const B vy = keep * P::load(v.vy + i) + gain * (dy * P::load(mv.inv_m + i));
+    const B om = keep * P::load(v.om + i) + gain * (dq * P::load(mv.inv_i + i));
+    advance_to(s, v, o, dt, i, vx, vy, om);
+  }
+
   static void integrate(const material_view<Real>& mv, const state_view<Real>& s,
                         const force_view<Real>& f, const velocity_view<Real>& v,
                         const state_out<Real>& o, const step_params<Real>& sp, std::size_t begin,
@@ -299,10 +323,14 @@ struct elastic_body {
   // adds the pressure force, which needs the neighbours' p (only r_ij, no
   // rotation), and integrates.
 
-  template <bool L>
+  // Bd (bond-form damping, damping_view): the same bonds also give p_beta
+  // and the elastic pair part of g_beta, the damping model's (moduli d.mu,
+  // d.lam), into d.p and d.g; without Bd the body is exactly the undamped one.
+  template <bool L, bool Bd = false>
   static void bond_t(const neighbour_view<Real>& nv, const material_view<Real>& mv,
                      const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
-                     const force_view<Real>& f, std::size_t begin, std::size_t end) {
+                     const force_view<Real>& f, std::size_t begin, std::size_t end,
+                     const damping_view<Real>& d = {}) {
     const B re = P::set1(pc.re);
     const B kp = P::set1(pc.k_pressure);
     const B half = P::set1(Real(0.5));
@@ -313,6 +341,11 @@ struct elastic_body {
       const S self = P::self(i, lanes);
       const B mui = P::load(mv.mu + i);
       B acc = P::set1(Real(0)), fx = P::set1(Real(0)), fy = P::set1(Real(0)), tq = P::set1(Real(0));
+      B mubi{}, gx{}, gy{}, gq{};
+      if constexpr (Bd) {
+        mubi = P::load(d.mu + i);
+        gx = gy = gq = P::set1(Real(0));
+      }
       for (int k = 0; k < nv.slots; ++k) {
         kin b;
         for_slot(nv, k, i, b, [&](auto run) {
@@ -321,9 +354,16 @@ struct elastic_body {
           const B c = (b.ex * b.rx + b.ey * b.ry) / P::sqrt(b.rr);
           acc = acc + (b.w * c) * b.inv_r0;
           const B kn = ((kh * (mui + fetch<R>(mv.mu, b))) * b.w) * (b.inv_r0 * b.inv_r0);
+          const B rxe = b.rx * b.ey - b.ry * b.ex;
           fx = fx + kn * b.ex;
           fy = fy + kn * b.ey;
-          tq = tq + kn * (b.rx * b.ey - b.ry * b.ex);
+          tq = tq + kn * rxe;
+          if constexpr (Bd) {
+            const B kb = ((kh * (mubi + fetch<R>(d.mu, b))) * b.w) * (b.inv_r0 * b.inv_r0);
+            gx = gx + kb * b.ex;
+            gy = gy + kb * b.ey;
+            gq = gq + kb * rxe;
+          }
         });
       }
       tq = half * tq;
@@ -331,10 +371,16 @@ struct elastic_body {
       P::store(f.fx + i, fx);
       P::store(f.fy + i, fy);
       P::store(f.tq + i, tq);
+      if constexpr (Bd) {
+        P::store(d.p + i, (P::set1(Real(0)) - P::load(d.lam + i) * kp) * acc);
+        P::store(d.g.fx + i, gx);
+        P::store(d.g.fy + i, gy);
+        P::store(d.g.tq + i, half * gq);
+      }
     }
   }
 
-  template <bool L, bool Damped>
+  template <bool L, bool Damped, bool Bd = false>
   static void pressure_integrate_t(const neighbour_view<Real>& nv, const material_view<Real>& mv,
                                    const state_view<Real>& s, const pair_coeffs<Real>& pc,
                                    const Real* p, const force_view<Real>& f,
@@ -352,6 +398,12 @@ struct elastic_body {
       const S self = P::self(i, lanes);
       B fx = P::load(f.fx + i), fy = P::load(f.fy + i);
       const B tq = P::load(f.tq + i);
+      B pbi{}, gx{}, gy{};
+      if constexpr (Bd) {
+        pbi = P::load(d.p + i);
+        gx = P::load(d.g.fx + i);
+        gy = P::load(d.g.fy + i);
+      }
       for (int k = 0; k < nv.slots; ++k) {
         kin b;  // only j, j0 are used here
         for_slot(nv, k, i, b, [&](auto run) {
@@ -365,6 +417,11 @@ struct elastic_body {
           const B kp = ((kpf * w) * (pi + fetch<R>(p, b))) / rr;
           fx = fx - kp * rx;
           fy = fy - kp * ry;
+          if constexpr (Bd) {
+            const B kb = ((kpf * w) * (pbi + fetch<R>(d.p, b))) / rr;
+            gx = gx - kb * rx;
+            gy = gy - kb * ry;
+          }
         });
       }
       if (store.fx) {
@@ -372,7 +429,9 @@ struct elastic_body {
         P::store(store.fy + i, fy);
         P::store(store.tq + i, tq);
       }
-      if constexpr (Damped)
+      if constexpr (Bd)
+        advance_damped_bond(mv, s, d, v, o, dt, i, fx, fy, tq, gx, gy, P::load(d.g.tq + i));
+      else if constexpr (Damped)
         advance_damped(mv, s, d, v, o, dt, i, fx, fy, tq);
       else
         advance(mv, s, v, o, dt, i, fx, fy, tq);
@@ -406,8 +465,29 @@ struct elastic_body {
         : pressure_integrate_t<false, true>(nv, mv, s, pc, p, f, d, v, o, sp, {}, b, e);
   }
 
+  static void bond_damped(const neighbour_view<Real>& nv, const material_view<Real>& mv,
+                          const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
+                          const force_view<Real>& f, const damping_view<Real>& d, std::size_t b,
+                          std::size_t e) {
+    nv.lattice_r0x ? bond_t<true, true>(nv, mv, s, pc, p, f, b, e, d)
+                   : bond_t<false, true>(nv, mv, s, pc, p, f, b, e, d);
+  }
+  static void pressure_integrate_bond_damped(const neighbour_view<Real>& nv,
+                                             const material_view<Real>& mv,
+                                             const state_view<Real>& s, const pair_coeffs<Real>& pc,
+                                             const Real* p, const force_view<Real>& f,
+                                             const damping_view<Real>& d,
+                                             const velocity_view<Real>& v, const state_out<Real>& o,
+                                             const step_params<Real>& sp, std::size_t b,
+                                             std::size_t e) {
+    nv.lattice_r0x
+        ? pressure_integrate_t<true, true, true>(nv, mv, s, pc, p, f, d, v, o, sp, {}, b, e)
+        : pressure_integrate_t<false, true, true>(nv, mv, s, pc, p, f, d, v, o, sp, {}, b, e);
+  }
+
   static kernel_table<Real> table() {
-    return {&pressure, &force, &integrate, &bond, &pressure_integrate, &pressure_integrate_damped};
+    return {&pressure, &force, &integrate, &bond, &pressure_integrate, &pressure_integrate_damped,
+            &bond_damped, &pressure_integrate_bond_damped};
   }
 };
 

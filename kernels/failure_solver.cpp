@@ -20,6 +20,10 @@ failure_solver<Real>::failure_solver(model<Real>& m, double dt, const dt_estimat
                                      executor& ex, failure_solver_options opt)
     : m_(m), ex_(ex), opt_(opt), dt_(dt) {
   check_time_step(dt, limit);
+  if (m_.bond_damped())
+    throw std::invalid_argument(
+        "rayleigh.form = \"bond\": the bond form of the damping is implemented for the elastic "
+        "solver only (no failure, gravity or container); use rayleigh.form = \"particle\"");
   if (opt_.grain == 0 || opt_.grain % max_lanes != 0)
     throw std::invalid_argument("failure_solver_options.grain: expected a positive multiple of " +
                                 std::to_string(max_lanes));

@@ -30,6 +30,16 @@ struct kernel_table {
                                     const force_view<Real>&, const damping_view<Real>&,
                                     const velocity_view<Real>&, const state_out<Real>&,
                                     const step_params<Real>&, std::size_t, std::size_t) = nullptr;
+  void (*bond_damped)(const neighbour_view<Real>&, const material_view<Real>&,
+                      const state_view<Real>&, const pair_coeffs<Real>&, Real*,
+                      const force_view<Real>&, const damping_view<Real>&, std::size_t,
+                      std::size_t) = nullptr;
+  void (*pressure_integrate_bond_damped)(const neighbour_view<Real>&, const material_view<Real>&,
+                                         const state_view<Real>&, const pair_coeffs<Real>&,
+                                         const Real*, const force_view<Real>&,
+                                         const damping_view<Real>&, const velocity_view<Real>&,
+                                         const state_out<Real>&, const step_params<Real>&,
+                                         std::size_t, std::size_t) = nullptr;
 };
 
 // Defined in elastic_scalar.cpp and in elastic_<isa>.cpp (one TU each).

@@ -183,7 +183,7 @@ std::size_t model<Real>::bond_count() const {
 
 
 template <class Real>
-void model<Real>::set_rayleigh(double f1_hz, double f2_hz) {
+void model<Real>::set_rayleigh(double f1_hz, double f2_hz, rayleigh_form form) {
   bool any = false;
   for (const material& m : materials) {
     if (!(m.damping >= 0 && m.damping < 1))
@@ -195,6 +195,8 @@ void model<Real>::set_rayleigh(double f1_hz, double f2_hz) {
   gx_prev.clear();
   gy_prev.clear();
   gt_prev.clear();
+  for (auto* a : {&damp_mu, &damp_lam, &damp_p, &damp_fx, &damp_fy, &damp_tq}) a->clear();
+  damping_form = form;
   rayleigh_a1 = rayleigh_a2 = 0;
   if (!any) return;
   if (!(f1_hz > 0 && f2_hz > f1_hz))
@@ -214,11 +216,37 @@ void model<Real>::set_rayleigh(double f1_hz, double f2_hz) {
     damp_alpha[i] = Real(rayleigh_a1 * h);
     damp_beta[i] = Real(rayleigh_a2 * h);
   }
+  if (form == rayleigh_form::bond) {
+    // the damping model: moduli beta_i mu_i, beta_i lam_i (padding: 0)
+    for (auto* a : {&damp_mu, &damp_lam, &damp_p, &damp_fx, &damp_fy, &damp_tq}) a->assign(stride, Real(0));
+    for (std::size_t i = 0; i < n; ++i) {
+      damp_mu[i] = damp_beta[i] * mu[i];
+      damp_lam[i] = damp_beta[i] * lam[i];
+    }
+  }
+}
+
+template <class Real>
+material_view<Real> model<Real>::damping_material() const {
+  material_view<Real> v = material_data();
+  v.mu = damp_mu.data();
+  v.lam = damp_lam.data();
+  return v;
 }
 
 template <class Real>
 damping_view<Real> model<Real>::damping() {
-  return {damp_alpha.data(), damp_beta.data(), {gx_prev.data(), gy_prev.data(), gt_prev.data()}};
+  damping_view<Real> d;
+  d.alpha = damp_alpha.data();
+  d.beta = damp_beta.data();
+  d.prev = {gx_prev.data(), gy_prev.data(), gt_prev.data()};
+  if (bond_damped()) {
+    d.mu = damp_mu.data();
+    d.lam = damp_lam.data();
+    d.p = damp_p.data();
+    d.g = {damp_fx.data(), damp_fy.data(), damp_tq.data()};
+  }
+  return d;
 }
 
 template <class Real>
@@ -241,6 +269,8 @@ void model<Real>::reorder(const particle_permutation& P) {
   for (auto* a : {&inv_m, &inv_i, &mu, &lam, &vx, &vy, &om, &p, &fx, &fy, &tq}) P.rows(*a);
   if (damped())
     for (auto* a : {&damp_alpha, &damp_beta, &gx_prev, &gy_prev, &gt_prev}) P.rows(*a);
+  if (bond_damped())
+    for (auto* a : {&damp_mu, &damp_lam, &damp_p, &damp_fx, &damp_fy, &damp_tq}) P.rows(*a);
   for (int b = 0; b < 2; ++b)
     for (auto* a : {&ux[b], &uy[b], &th[b], &qs[b], &qc[b]}) P.rows(*a);
   // neighbour rows move with their particle; indices are renamed
@@ -328,8 +358,11 @@ model<To> convert(const model<From>& a) {
   for (auto [s, d] : {std::pair{&a.vx, &b.vx}, {&a.vy, &b.vy}, {&a.om, &b.om}, {&a.p, &b.p},
                       {&a.fx, &b.fx}, {&a.fy, &b.fy}, {&a.tq, &b.tq},
                       {&a.damp_alpha, &b.damp_alpha}, {&a.damp_beta, &b.damp_beta},
-                      {&a.gx_prev, &b.gx_prev}, {&a.gy_prev, &b.gy_prev}, {&a.gt_prev, &b.gt_prev}})
+                      {&a.gx_prev, &b.gx_prev}, {&a.gy_prev, &b.gy_prev}, {&a.gt_prev, &b.gt_prev},
+                      {&a.damp_mu, &b.damp_mu}, {&a.damp_lam, &b.damp_lam}, {&a.damp_p, &b.damp_p},
+                      {&a.damp_fx, &b.damp_fx}, {&a.damp_fy, &b.damp_fy}, {&a.damp_tq, &b.damp_tq}})
     cv(*s, *d);
+  b.damping_form = a.damping_form;
   b.rayleigh_a1 = a.rayleigh_a1;
   b.rayleigh_a2 = a.rayleigh_a2;
   b.nbr.resize(a.nbr.size());

@@ -123,11 +123,14 @@ elastic_solver<Real>::elastic_solver(model<Real>& m, double dt, const dt_estimat
     Real* p = m_.p.data();
     const force_view<Real> g{m_.gx_prev.data(), m_.gy_prev.data(), m_.gt_prev.data()};
     const isa k = opt_.kernels;
+    // the bond form keeps g_beta(u^0), the damping model's force (its p into damp_p)
+    const auto mg = m_.bond_damped() ? m_.damping_material() : mv;
+    if (m_.bond_damped()) p = m_.damp_p.data();
     ex_.parallel_for(m_.stride, opt_.grain, [&](std::size_t b, std::size_t e) {
-      pressure_pass<Real>(k, nv, mv, sv, pc, p, b, e);
+      pressure_pass<Real>(k, nv, mg, sv, pc, p, b, e);
     });
     ex_.parallel_for(m_.stride, opt_.grain, [&](std::size_t b, std::size_t e) {
-      force_pass<Real>(k, nv, mv, sv, pc, p, g, b, e);
+      force_pass<Real>(k, nv, mg, sv, pc, p, g, b, e);
     });
   }
   table_ = std::make_unique<step_table<elastic_solver>>(stages(), *this, m_.stride, opt_.grain);
@@ -146,7 +149,10 @@ void elastic_solver<Real>::bond_chunk(std::size_t b, std::size_t e) {
   Real* p = m_.p.data();
   const force_view<Real> f = m_.forces();
   const isa k = opt_.kernels;
-  bond_pass<Real>(k, nv, mv, sv, pc, p, f, b, e);
+  if (m_.bond_damped())
+    bond_damped_pass<Real>(k, nv, mv, sv, pc, p, f, m_.damping(), b, e);
+  else
+    bond_pass<Real>(k, nv, mv, sv, pc, p, f, b, e);
 }
 
 template <class Real>
@@ -169,7 +175,10 @@ void elastic_solver<Real>::integrate_chunk(std::size_t b, std::size_t e) {
   const force_view<Real> f = m_.forces();
   const Real* p = m_.p.data();
   const isa k = opt_.kernels;
-  if (m_.damped())
+  if (m_.bond_damped())
+    pressure_force_integrate_bond_damped_pass<Real>(k, nv, mv, sv, pc, p, f, m_.damping(), vv, out,
+                                                    sp, b, e);
+  else if (m_.damped())
     pressure_force_integrate_damped_pass<Real>(k, nv, mv, sv, pc, p, f, m_.damping(), vv, out, sp, b, e);
   else
     pressure_force_integrate_pass<Real>(k, nv, mv, sv, pc, p, f, vv, out, sp, f, b, e);

@@ -58,6 +58,9 @@ struct scaled_stiffness {
   std::vector<double> sm;            // the scale per dof
   std::vector<double> y;             // scratch: S x
   avector<double> fx, fy, tq, f0x, f0y, t0q;
+  // the bond form's damped limit: moduli (c0 + c1 beta_i) mu_i, ... (set_moduli)
+  bool scaled_moduli = false;
+  avector<double> mu_s, lam_s;
 
   scaled_stiffness(model<double>& m_, executor& run_)
       : m(m_), run(run_), n(m_.n), S(m_.stride), pc(m_.coeffs()),
@@ -85,7 +88,11 @@ struct scaled_stiffness {
       }
     });
     const auto nv = m.neighbours();
-    const auto mv = m.material_data();
+    auto mv = m.material_data();
+    if (scaled_moduli) {
+      mv.mu = mu_s.data();
+      mv.lam = lam_s.data();
+    }
     const auto sv = m.state();
     run.parallel_for(S, 1024, [&](std::size_t b, std::size_t e) {
       pressure_pass<double>(k, nv, mv, sv, pc, m.p.data(), b, e);
@@ -94,6 +101,20 @@ struct scaled_stiffness {
     run.parallel_for(S, 1024, [&](std::size_t b, std::size_t e) {
       force_pass<double>(k, nv, mv, sv, pc, m.p.data(), out, b, e);
     });
+  }
+
+  // K becomes c0 K + c1 K_beta: the stiffness of the model with moduli
+  // (c0 + c1 beta_i) mu_i, (c0 + c1 beta_i) lam_i (it is linear in them)
+  void set_moduli(double c0, double c1) {
+    scaled_moduli = true;
+    mu_s.assign(S, 0);
+    lam_s.assign(S, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double c = c0 + c1 * m.damp_beta[i];
+      mu_s[i] = c * m.mu[i];
+      lam_s[i] = c * m.lam[i];
+    }
+    forces_at(nullptr, 0, f0x, f0y, t0q);
   }
 
   // out = S K S x
@@ -321,6 +342,60 @@ struct damped_limit {
     e.dt_limit = opt.safety * a;
     e.damping_factor = a / dt_u;
   }
+
+  // x^T (c0 K + c1 K_beta) x / x^T x in the coordinates of S = M^-1/2
+  double quotient(const std::vector<double>& x, double c0, double c1) {
+    A.set_moduli(c0, c1);
+    std::vector<double> out;
+    A.apply(x, out);
+    double num = 0, den = 0;
+    for (std::size_t d = 0; d < x.size(); ++d) {
+      num += x[d] * out[d];
+      den += x[d] * x[d];
+    }
+    return den > 0 ? num / den : 0;
+  }
+
+  // The bond form (rayleigh_form::bond), C_K = K_beta (the model with moduli
+  // beta_i mu_i, beta_i lam_i): the same one-step condition reads
+  //   lambda(dt) = lambda_max( M^-1/2 (dt^2/4 K + dt/2 K_beta) M^-1/2 ) <= 1,
+  // and dt^2/4 K + dt/2 K_beta is the stiffness of the model with moduli
+  // d_i(dt) mu_i, d_i(dt) lam_i (d_i as above): the force kernels apply it.
+  // K_beta <= beta_max K (both are sums of the same positive semi-definite
+  // bond and pressure terms with weights linear in the moduli), so the
+  // uniform-h_max bound is safe here too. For the top Ritz vector x,
+  // a = x^T K x / x^T x and b = x^T K_beta x / x^T x give that mode's root
+  // dt of a dt^2/4 + b dt/2 = 1; a Lanczos solve there gives lambda and the
+  // next shape; dt / lambda (lambda > 1) is returned, as above.
+  void run_bond(dt_estimate& e, std::vector<double>& xr) {
+    double hmax = 0;
+    for (const material& mt : A.m.materials) hmax = std::max(hmax, mt.damping);
+    e.xi = A.m.rayleigh_a2 * hmax * e.omega_max / 2;
+    const double dt_u = 2 / e.omega_max;
+    const double lo_bound = dt_u * (std::sqrt(1 + e.xi * e.xi) - e.xi);
+    auto root = [&](const std::vector<double>& x) {
+      const double a = quotient(x, 1, 0), b = quotient(x, 0, 1);
+      const double t = a > 0 ? 2 / (b / 2 + std::sqrt(b * b / 4 + a)) : dt_u;
+      return std::clamp(t, lo_bound, dt_u);
+    };
+    double dt = xr.empty() ? lo_bound : root(xr), lam = 0;
+    for (int round = 0; round < 8; ++round) {
+      A.set_moduli(dt * dt / 4, dt / 2);
+      const std::vector<double> start = xr;
+      int its = 0;
+      lam = lanczos_top(A, opt, its, opt.max_iterations, start.empty() ? nullptr : &start,
+                        keep_basis ? &xr : nullptr);
+      e.iterations += its;
+      if (xr.empty() || std::abs(lam - 1) <= 1e-3) break;
+      const double dt_new = root(xr);
+      const double change = std::abs(dt_new - dt) / dt_new;
+      if (change < 1e-4) break;
+      dt = dt_new;
+    }
+    const double a = lam > 1 ? dt / lam : dt;
+    e.dt_limit = opt.safety * a;
+    e.damping_factor = a / dt_u;
+  }
 };
 
 }  // namespace
@@ -351,7 +426,13 @@ dt_estimate estimate_stable_dt(const model<Real>& src, const dt_options& opt, ex
     vp = std::max(vp, mt.vp());
   }
   e.dt_undamped = e.dt_limit;
-  if (damped && e.omega_max > 0) damped_limit(A, opt, keep_basis).run(e, top, xr);
+  if (damped && e.omega_max > 0) {
+    damped_limit dl(A, opt, keep_basis);
+    if (m.bond_damped())
+      dl.run_bond(e, xr);
+    else
+      dl.run(e, top, xr);
+  }
   e.dt_rotation = 2 * m.D / (std::sqrt(24.0) * vs);
   if (std::abs(m.re / m.D - 2.1) < 1e-9) e.dt_translation = m.D / vp;
   return e;

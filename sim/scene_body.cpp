@@ -89,7 +89,7 @@ scene_body<Real> build_scene_body(const scene& sc) {
     }
   if (!sc.container.enabled && sc.base == base_kind::fixed)
     for (std::int32_t pid : base_row(out.m)) out.m.fix(std::size_t(out.m.index_of_id[std::size_t(pid)]));
-  out.m.set_rayleigh(sc.f1_hz, sc.f2_hz);
+  out.m.set_rayleigh(sc.f1_hz, sc.f2_hz, sc.damping_form);
   return out;
 }
 

@@ -50,6 +50,7 @@ scene read_scene(const ctx& c, const toml::table& doc) {
   read_failure(root, sc);
   read_gravity(root, sc);
   read_container(root, geo, sc);
+  check_rayleigh_form(root, sc);
   read_base(root, mats, sc);
   read_input(root, sc);
   read_receivers(root, sc);

@@ -104,6 +104,7 @@ void io_scene(state_archive& a, scene& sc) {
   a.str(sc.precision);
   a.pod(sc.f1_hz);
   a.pod(sc.f2_hz);
+  a.pod(sc.damping_form);
   a.pod(sc.base);
   a.pod(sc.base_medium);
   io_motion(a, sc.input_x);
@@ -151,6 +152,8 @@ void io_model(state_archive& a, model<Real>& m) {
   a.pod(m.rayleigh_a1);
   a.pod(m.rayleigh_a2);
   for (auto* v : {&m.damp_alpha, &m.damp_beta, &m.gx_prev, &m.gy_prev, &m.gt_prev}) a.vec(*v);
+  a.pod(m.damping_form);  // the bond form: its moduli and g_beta^{n-1} (in g*_prev)
+  for (auto* v : {&m.damp_mu, &m.damp_lam, &m.damp_p, &m.damp_fx, &m.damp_fy, &m.damp_tq}) a.vec(*v);
   a.vec(m.nbr);
   for (auto* v : {&m.r0x, &m.r0y, &m.inv_r0}) a.vec(*v);
   a.flag(m.lattice_layout);
@@ -207,7 +210,7 @@ namespace {
 // The header: magic, version, a byte-order mark, the payload's size and its
 // 64-bit FNV-1a hash.
 constexpr char magic[8] = {'M', 'P', 'S', 'Q', 'S', 'A', 'V', 'E'};
-constexpr std::uint32_t format_version = 2;  // 2: receiver radius and filter
+constexpr std::uint32_t format_version = 3;  // 2: receiver radius and filter; 3: rayleigh.form
 constexpr std::uint32_t byte_order = 0x01020304;
 constexpr std::size_t header_bytes = 32;
 

@@ -45,7 +45,7 @@ struct elastic_stepper {
   int build(const scene& sc, run_result& res, executor& ex, const simulation_options& opt) {
     const auto t_setup = clock_type::now();
     m = build_lattice<Real>(sc.lattice);
-    m.set_rayleigh(sc.f1_hz, sc.f2_hz);
+    m.set_rayleigh(sc.f1_hz, sc.f2_hz, sc.damping_form);
     res.lattice_seconds = since(t_setup);
     std::vector<viscous_boundary> bounds;
     if (sc.base != base_kind::free) {

@@ -104,6 +104,29 @@ void pressure_force_integrate_damped_pass(isa, const neighbour_view<Real>&,
                                           const step_params<Real>&, std::size_t begin,
                                           std::size_t end);
 
+/// The bond form of the damping (model::damping_form == rayleigh_form::bond,
+/// damping_view with its bond-form pointers set): bond_damped_pass is
+/// bond_pass (the same p and f, bitwise) that also writes p_beta into d.p
+/// and the elastic pair part of g_beta into d.g (g_beta: the restoring force
+/// of the damping model, moduli d.mu = beta_i mu_i, d.lam = beta_i lam_i);
+/// pressure_force_integrate_bond_damped_pass completes both and integrates
+/// with
+///   F_d = F^n + (g_beta^n - g_beta^{n-1}) / dt       (g_beta^{n-1} from d.prev, replaced)
+/// and the mass part as pressure_force_integrate_damped_pass. g_beta is
+/// bitwise the force_pass of the damping model (damping_material()).
+template <class Real>
+void bond_damped_pass(isa, const neighbour_view<Real>&, const material_view<Real>&,
+                      const state_view<Real>&, const pair_coeffs<Real>&, Real* p,
+                      const force_view<Real>& f, const damping_view<Real>& d, std::size_t begin,
+                      std::size_t end);
+
+template <class Real>
+void pressure_force_integrate_bond_damped_pass(
+    isa, const neighbour_view<Real>&, const material_view<Real>&, const state_view<Real>&,
+    const pair_coeffs<Real>&, const Real* p, const force_view<Real>& f, const damping_view<Real>& d,
+    const velocity_view<Real>&, const state_out<Real>&, const step_params<Real>&,
+    std::size_t begin, std::size_t end);
+
 /// Boundary dashpots (scalar; cost proportional to the boundary particles).
 /// boundary_save copies v^{n-1/2} of the boundary particles before the step;
 /// after the integrate pass has written v^{n+1/2} without the dashpot,

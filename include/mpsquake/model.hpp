@@ -130,6 +130,15 @@ std::vector<std::int32_t> morton_permutation(std::span<const double> x, std::spa
 template <class Real>
 avector<std::int32_t> run_table(const neighbour_view<Real>& nv);
 
+/// The stiffness-proportional Rayleigh damping (Eqs. 25-30):
+///   particle  C_K = a2 H K (the paper's: the rows of K scaled by h_i);
+///   bond      C_K = a2 K[h mu, h lambda], the stiffness matrix of the same
+///             model with every particle's moduli scaled by its h: each bond
+///             term damped by its own h_b (modulus-weighted mean of the two
+///             particles' h), each particle's pressure term by h_i.
+///             Symmetric and positive semi-definite (docs/architecture.md).
+enum class rayleigh_form { particle, bond };
+
 template <class Real>
 class model {
  public:
@@ -168,12 +177,21 @@ class model {
   double rayleigh_a2 = 0;  ///< 2 / (w1 + w2), for h = 1 (s)
   avector<Real> damp_alpha, damp_beta;  ///< a1 h_i, a2 h_i
   avector<Real> gx_prev, gy_prev, gt_prev;  ///< restoring force of the previous step
+  /// The form of the stiffness part (rayleigh_form): particle (the paper's
+  /// H K) or bond (K_beta, the model with moduli beta_i mu_i, beta_i lam_i).
+  rayleigh_form damping_form = rayleigh_form::particle;
+  /// bond form only: beta_i mu_i, beta_i lam_i; p_beta and g_beta (scratch)
+  avector<Real> damp_mu, damp_lam, damp_p, damp_fx, damp_fy, damp_tq;
   bool damped() const noexcept { return !damp_alpha.empty(); }
+  bool bond_damped() const noexcept { return damped() && damping_form == rayleigh_form::bond; }
   /// Sets a1, a2 from the reference frequencies (Hz) and alpha, beta from
   /// each particle's materials[mat].damping; clears them when every h is 0.
   /// Throws std::invalid_argument unless 0 < f1 < f2 (when damped).
-  void set_rayleigh(double f1_hz, double f2_hz);
+  void set_rayleigh(double f1_hz, double f2_hz, rayleigh_form form = rayleigh_form::particle);
   damping_view<Real> damping();
+  /// The damping model of the bond form (moduli beta_i mu_i, beta_i lam_i):
+  /// its restoring force is g_beta.
+  material_view<Real> damping_material() const;
 
   // --- neighbour table: entry (k, i) at slot(k, i), blocks of max_lanes
   // particles with their slots together (slot_index). The per-slot arrays

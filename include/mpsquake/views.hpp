@@ -147,11 +147,22 @@ struct pair_coeffs {
 /// alpha_i = a1 h_i (1/s), beta_i = a2 h_i (s). The stiffness part uses the
 /// restoring force g of the previous step (Eq. 29-30): the damped kernels
 /// read it from `prev` and replace it with this step's.
+///
+/// Bond form (model::damping_form == rayleigh_form::bond; null otherwise):
+/// the stiffness part is C_K = K_beta, the stiffness matrix of the same MPS
+/// model with every particle's moduli scaled by its beta_i (mu = beta_i mu_i,
+/// lam = beta_i lam_i), and `prev` holds g_beta of the previous step. The
+/// bond pass writes p_beta (into p) and the elastic pair part of g_beta
+/// (into g); the integrate pass adds its pressure part and integrates.
 template <class Real>
 struct damping_view {
   const Real* alpha = nullptr;
   const Real* beta = nullptr;
   force_view<Real> prev;
+  const Real* mu = nullptr;   ///< bond form: beta_i mu_i
+  const Real* lam = nullptr;  ///< bond form: beta_i lam_i
+  Real* p = nullptr;          ///< bond form: p of the damping model
+  force_view<Real> g;         ///< bond form: g_beta of this step (scratch)
 };
 
 /// Dashpots with 2E input on a set of boundary particles (Eqs. 21-24): the

@@ -116,7 +116,14 @@ void read_rayleigh(const table_in& root, scene& sc) {
   bool damped = false;
   for (const auto& m : s.materials) damped = damped || m.damping > 0;
   if (const toml::table* rt = root.opt_table("rayleigh", "a [rayleigh] table")) {
-    const table_in r(c, *rt, "rayleigh", "[rayleigh]", {"f1_Hz", "f2_Hz"});
+    const table_in r(c, *rt, "rayleigh", "[rayleigh]", {"f1_Hz", "f2_Hz", "form"});
+    const std::string form =
+        r.opt_string("form", "\"particle\" or \"bond\" (string)").value_or("particle");
+    if (form == "bond")
+      sc.damping_form = rayleigh_form::bond;
+    else if (form != "particle")
+      r.bad("form", "\"particle\" (the paper's H K) or \"bond\" (bond-wise, symmetric)",
+            in_quotes(form));
     const double f1 = r.number("f1_Hz", "the first reference frequency (number, Hz)");
     if (!(f1 > 0)) r.bad("f1_Hz", "a reference frequency f1 > 0 Hz", num(f1));
     const double f2 = r.number("f2_Hz", "the second reference frequency (number, Hz)");
@@ -129,6 +136,19 @@ void read_rayleigh(const table_in& root, scene& sc) {
   } else if (damped) {
     root.missing("rayleigh", "a [rayleigh] table with f1_Hz < f2_Hz (a material is damped)");
   }
+}
+
+// The bond form runs in the elastic solver only: refused with failure,
+// gravity or a container (read after those sections).
+void check_rayleigh_form(const table_in& root, const scene& sc) {
+  if (sc.damping_form != rayleigh_form::bond) return;
+  if (!(sc.failure.enabled || sc.gravity.g > 0 || sc.container.enabled)) return;
+  const toml::table* rt = root.opt_table("rayleigh", "a [rayleigh] table");
+  const table_in r(root.context(), *rt, "rayleigh", "[rayleigh]", {"f1_Hz", "f2_Hz", "form"});
+  r.bad("form",
+        "\"particle\" in a scene with failure, gravity or a container (the bond form is "
+        "implemented for the elastic solver only)",
+        "\"bond\"");
 }
 
 }  // namespace mpsquake::scene_io

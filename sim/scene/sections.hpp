@@ -38,6 +38,8 @@ table_in read_lattice(const table_in& root, scene& sc);
 material_names read_materials(const table_in& root, scene& sc);
 /// [rayleigh]: required when a material is damped; f1 < f2.
 void read_rayleigh(const table_in& root, scene& sc);
+/// rayleigh.form = "bond" refused with failure, gravity or a container.
+void check_rayleigh_form(const table_in& root, const scene& sc);
 
 /// [geometry]: the domain (a simple polygon), D against its size, periodic
 /// x. The table is returned for later sections (default_material, the

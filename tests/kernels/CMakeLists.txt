@@ -8,6 +8,8 @@
 #   model         lattice counts, n0, Morton order, reorder, bad-input errors
 #   order         rows and Morton order (and no run table) give bitwise the same state
 #   damping       Rayleigh damping: twins, modal decay ratio, damped stable step
-foreach(_t simd_twins invariants patch conservation determinism stability model order damping)
+#   bond_damping  the bond form: twins, symmetric PSD, energy, uniform h, stable step, threads
+foreach(_t simd_twins invariants patch conservation determinism stability model order damping
+    bond_damping)
   mpsquake_add_test(NAME kernels_${_t} LABELS unit SOURCES test_${_t}.cpp TIMEOUT 300)
 endforeach()

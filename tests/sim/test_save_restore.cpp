@@ -188,6 +188,17 @@ TEST_CASE("save/restore: filtered receivers of a radius go on bitwise", "[save][
   fs::remove_all(dir);
 }
 
+TEST_CASE("save/restore: rayleigh.form = bond goes on bitwise", "[save][bond]") {
+  const fs::path dir = temp_dir("bond");
+  const scene sc = load_scene(case_file("wave-slope.toml"),
+                              std::vector<std::string>{"lattice.D=8", "run.duration_s=0.6",
+                                                       "rayleigh.form=\"bond\""});
+  REQUIRE(sc.damping_form == rayleigh_form::bond);
+  const std::size_t total = simulation(sc).total_steps();
+  check_continues(sc, {false, total / 3}, 2 * total / 3, dir);
+  fs::remove_all(dir);
+}
+
 TEST_CASE("save/restore: in float precision", "[save]") {
   const fs::path dir = temp_dir("float");
   const scene sc = wave_slope_small(true);

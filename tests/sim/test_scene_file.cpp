@@ -641,6 +641,16 @@ TEST_CASE("rayleigh: f1 < f2 when damped", "[scene][validate]") {
   CHECK(sc.f2_hz == 0);
 }
 
+TEST_CASE("rayleigh.form: particle (default) or bond", "[scene][validate]") {
+  CHECK(parse_scene(mini, "t.toml").damping_form == rayleigh_form::particle);
+  const std::string bond = edit(mini, "f2_Hz = 10", "f2_Hz = 10\nform = \"bond\"");
+  CHECK(parse_scene(bond, "t.toml").damping_form == rayleigh_form::bond);
+  CHECK(parse_scene(edit(mini, "f2_Hz = 10", "f2_Hz = 10\nform = \"particle\""), "t.toml").damping_form ==
+        rayleigh_form::particle);
+  expect_error(edit(mini, "f2_Hz = 10", "f2_Hz = 10\nform = \"bonds\""),
+               {"rayleigh.form: expected \"particle\"", "got \"bonds\""});
+}
+
 TEST_CASE("base: kind, medium", "[scene][validate]") {
   expect_error(edit(mini, "kind = \"viscous\"", "kind = \"viscus\""),
                {"base.kind: expected \"free\", \"fixed\" or \"viscous\", got \"viscus\"",
@@ -805,6 +815,12 @@ sample_dt_s = 0.01
 )";
 
 }  // namespace
+
+TEST_CASE("rayleigh.form = bond is refused with failure, gravity or a container", "[scene][failure]") {
+  expect_error(edit(box, "f2_Hz = 5", "f2_Hz = 5\nform = \"bond\""),
+               {"rayleigh.form: expected \"particle\" in a scene with failure, gravity or a container",
+                "got \"bond\""});
+}
 
 TEST_CASE("box: strength, failure, gravity, container and collapse are read", "[scene][failure]") {
   const scene sc = parse_scene(box, "t.toml");

@@ -98,6 +98,9 @@ struct scene {
   /// a2 = 2 / (w1 + w2). Both 0 when no material is damped.
   double f1_hz = 0;
   double f2_hz = 0;
+  /// rayleigh.form: the stiffness part's form (model.hpp rayleigh_form),
+  /// "particle" (the paper's, default) or "bond".
+  rayleigh_form damping_form = rayleigh_form::particle;
 
   /// The base (the bottom row of particles): free, fixed, or viscous with 2E
   /// input; `base_medium` is the material (index) of the medium below, whose
