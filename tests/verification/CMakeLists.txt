@@ -19,8 +19,11 @@ if(TARGET mpsquake_exact)
                     SOURCES test_column_1d.cpp TIMEOUT 300)
   mpsquake_add_test(NAME verification_viscous_boundary LABELS verification
                     SOURCES test_viscous_boundary.cpp TIMEOUT 300)
+  mpsquake_add_test(NAME verification_column_bond LABELS verification long
+                    SOURCES test_column_bond.cpp TIMEOUT 600)
   find_package(Eigen3 REQUIRED NO_MODULE)
   target_link_libraries(verification_column_1d PRIVATE Eigen3::Eigen)
+  target_link_libraries(verification_column_bond PRIVATE Eigen3::Eigen)
 else()
   message(WARNING "tests/support/exact.cpp missing: Rayleigh and cantilever verification skipped")
 endif()
