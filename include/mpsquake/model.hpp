@@ -133,10 +133,24 @@ avector<std::int32_t> run_table(const neighbour_view<Real>& nv);
 /// The stiffness-proportional Rayleigh damping (Eqs. 25-30):
 ///   particle  C_K = a2 H K (the paper's: the rows of K scaled by h_i);
 ///   bond      C_K = a2 K[h mu, h lambda], the stiffness matrix of the same
-///             model with every particle's moduli scaled by its h: each bond
-///             term damped by its own h_b (modulus-weighted mean of the two
-///             particles' h), each particle's pressure term by h_i.
-///             Symmetric and positive semi-definite (docs/architecture.md).
+///             model with every particle's moduli scaled by its h.
+/// What the bond form does with each term (docs/architecture.md, "The bond
+/// form of the stiffness damping"):
+///   - a bond's normal + shear term, the gradient of (1/2) k_b |u_ij|^2 with
+///     k_b ~ (mu_i + mu_j) / 2, is damped by h_b = (h_i mu_i + h_j mu_j) /
+///     (mu_i + mu_j) (each half of the bond by its particle's h; the mean
+///     (h_i + h_j) / 2 where mu_i = mu_j);
+///   - the pressure term, the gradient of sum_i (V/2) lambda_i s_i^2 with
+///     s_i = (d/n0) sum_j w c_ij / |r0| (p_i = -lambda_i s_i, a sum over
+///     i's bonds), is damped particle by particle: h_i lambda_i s_i^2, i.e.
+///     p_beta,i = beta_i p_i in the same (p_i + p_j) force. (Weighting each
+///     bond's share of p and of the force by h_b would be symmetric too but
+///     quadratic in h: h^2 K for one h everywhere.)
+/// Both are sums of positive semi-definite terms with weights >= 0, so C_K
+/// is symmetric and positive semi-definite: it dissipates. For one h
+/// everywhere it is a2 h K, the particle form; in the continuum limit it is
+/// a complex modulus per particle, as element-wise (FEM) damping, continuous
+/// in total stress at a jump of h.
 enum class rayleigh_form { particle, bond };
 
 template <class Real>

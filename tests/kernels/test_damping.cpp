@@ -68,7 +68,7 @@ void damped_twins() {
   const step_params<Real> sp{Real(2e-4)};
   auto run = [&](isa k, out_bufs<Real>& b) {
     avector<Real> f1 = fx, f2 = fy, f3 = tq;  // the kernel completes f in place
-    damping_view<Real> d{m.damp_alpha.data(), m.damp_beta.data(), {b.gx.data(), b.gy.data(), b.gt.data()}};
+    damping_view<Real> d{m.damp_alpha.data(), m.damp_beta.data(), {b.gx.data(), b.gy.data(), b.gt.data()}, nullptr, nullptr, nullptr, {}};
     pressure_force_integrate_damped_pass<Real>(k, nv, mv, sv, pc, p.data(),
                                                {f1.data(), f2.data(), f3.data()}, d, b.v(),
                                                b.out(), sp, 0, m.stride);
@@ -95,7 +95,7 @@ void damped_twins() {
   out_bufs<Real> z(m, gx0, gy0, gt0), u(m, gx0, gy0, gt0);
   for (isa k : available_isas()) {
     avector<Real> f1 = fx, f2 = fy, f3 = tq;
-    damping_view<Real> d{zero.data(), zero.data(), {z.gx.data(), z.gy.data(), z.gt.data()}};
+    damping_view<Real> d{zero.data(), zero.data(), {z.gx.data(), z.gy.data(), z.gt.data()}, nullptr, nullptr, nullptr, {}};
     pressure_force_integrate_damped_pass<Real>(k, nv, mv, sv, pc, p.data(),
                                                {f1.data(), f2.data(), f3.data()}, d, z.v(), z.out(),
                                                sp, 0, m.stride);
