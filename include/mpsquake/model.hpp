@@ -137,6 +137,29 @@ std::vector<std::int32_t> morton_permutation(std::span<const double> x, std::spa
 template <class Real>
 avector<std::int32_t> run_table(const neighbour_view<Real>& nv);
 
+/// The stiffness-proportional Rayleigh damping (Eqs. 25-30):
+///   particle  C_K = a2 H K (the paper's: the rows of K scaled by h_i);
+///   bond      C_K = a2 K[h mu, h lambda], the stiffness matrix of the same
+///             model with every particle's moduli scaled by its h.
+/// What the bond form does with each term (docs/architecture.md, "The bond
+/// form of the stiffness damping"):
+///   - a bond's normal + shear term, the gradient of (1/2) k_b |u_ij|^2 with
+///     k_b ~ (mu_i + mu_j) / 2, is damped by h_b = (h_i mu_i + h_j mu_j) /
+///     (mu_i + mu_j) (each half of the bond by its particle's h; the mean
+///     (h_i + h_j) / 2 where mu_i = mu_j);
+///   - the pressure term, the gradient of sum_i (V/2) lambda_i s_i^2 with
+///     s_i = (d/n0) sum_j w c_ij / |r0| (p_i = -lambda_i s_i, a sum over
+///     i's bonds), is damped particle by particle: h_i lambda_i s_i^2, i.e.
+///     p_beta,i = beta_i p_i in the same (p_i + p_j) force. (Weighting each
+///     bond's share of p and of the force by h_b would be symmetric too but
+///     quadratic in h: h^2 K for one h everywhere.)
+/// Both are sums of positive semi-definite terms with weights >= 0, so C_K
+/// is symmetric and positive semi-definite: it dissipates. For one h
+/// everywhere it is a2 h K, the particle form; in the continuum limit it is
+/// a complex modulus per particle, as element-wise (FEM) damping, continuous
+/// in total stress at a jump of h.
+enum class rayleigh_form { particle, bond };
+
 template <class Real>
 class model {
  public:
@@ -175,12 +198,21 @@ class model {
   double rayleigh_a2 = 0;  ///< 2 / (w1 + w2), for h = 1 (s)
   avector<Real> damp_alpha, damp_beta;  ///< a1 h_i, a2 h_i
   avector<Real> gx_prev, gy_prev, gt_prev;  ///< restoring force of the previous step
+  /// The form of the stiffness part (rayleigh_form): particle (the paper's
+  /// H K) or bond (K_beta, the model with moduli beta_i mu_i, beta_i lam_i).
+  rayleigh_form damping_form = rayleigh_form::particle;
+  /// bond form only: beta_i mu_i, beta_i lam_i; p_beta and g_beta (scratch)
+  avector<Real> damp_mu, damp_lam, damp_p, damp_fx, damp_fy, damp_tq;
   bool damped() const noexcept { return !damp_alpha.empty(); }
+  bool bond_damped() const noexcept { return damped() && damping_form == rayleigh_form::bond; }
   /// Sets a1, a2 from the reference frequencies (Hz) and alpha, beta from
   /// each particle's materials[mat].damping; clears them when every h is 0.
   /// Throws std::invalid_argument unless 0 < f1 < f2 (when damped).
-  void set_rayleigh(double f1_hz, double f2_hz);
+  void set_rayleigh(double f1_hz, double f2_hz, rayleigh_form form = rayleigh_form::particle);
   damping_view<Real> damping();
+  /// The damping model of the bond form (moduli beta_i mu_i, beta_i lam_i):
+  /// its restoring force is g_beta.
+  material_view<Real> damping_material() const;
 
   // --- neighbour table: entry (k, i) at slot(k, i), blocks of max_lanes
   // particles with their slots together (slot_index). The per-slot arrays
