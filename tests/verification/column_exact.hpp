@@ -3,6 +3,7 @@
 #pragma once
 #include <complex>
 #include <numbers>
+#include <utility>
 #include <unsupported/Eigen/FFT>
 #include <vector>
 
@@ -60,6 +61,32 @@ inline double nrmse(const std::vector<double>& a, const std::vector<double>& ref
     r += ref[k] * ref[k];
   }
   return std::sqrt(e / r);
+}
+
+/// The elastic bedrock half-space the verification columns stand on when
+/// their base medium differs from the bottom layer (36 kN/m3, G 30 GPa,
+/// nu 0.30, undamped as the exact solution's half-space).
+inline mpsquake::material bedrock() {
+  mpsquake::material b = mpsquake::material::from_engineering("bedrock", 36, 30000, 0.30);
+  b.damping = 0;
+  return b;
+}
+
+/// Rayleigh a1 (1/s), a2 (s) of the columns, for h = 1 (f1 = 2 Hz, f2 = 8 Hz).
+inline constexpr double column_a1 =
+    2 * (2 * std::numbers::pi * 2) * (2 * std::numbers::pi * 8) / (2 * std::numbers::pi * 10);
+inline constexpr double column_a2 = 2 / (2 * std::numbers::pi * 10);
+
+/// The x and y accelerations of receiver r over the run.
+template <class History>
+std::pair<std::vector<double>, std::vector<double>> record_of(const History& h, std::size_t r = 0) {
+  const std::size_t S = h.t.size();
+  std::vector<double> ax(S), ay(S);
+  for (std::size_t s = 0; s < S; ++s) {
+    ax[s] = h.ax(s, r);
+    ay[s] = h.ay(s, r);
+  }
+  return {ax, ay};
 }
 
 }  // namespace colx

@@ -112,23 +112,15 @@ TEST_CASE("1-D layered column against Haskell-Thomson", "[column]") {
 TEST_CASE("1-D column over a half-space of another material", "[column][halfspace]") {
   auto run = [](double D) {
     scene sc = column_1d_scene(D);
-    material bed = material::from_engineering("bedrock", 36, 30000, 0.30);
-    bed.damping = 0;  // the half-space of the exact solution is elastic
-    sc.lattice.materials.push_back(bed);
+    sc.lattice.materials.push_back(colx::bedrock());
     sc.base_medium = int(sc.lattice.materials.size() - 1);
     run_options o;
     o.threads = 2;
     const run_result r = run_scene(sc, o);
     const std::size_t S = r.receivers.t.size();
-    std::vector<double> ax(S), ay(S);
-    for (std::size_t s = 0; s < S; ++s) {
-      ax[s] = r.receivers.ax(s, 0);
-      ay[s] = r.receivers.ay(s, 0);
-    }
+    const auto [ax, ay] = colx::record_of(r.receivers);
     const auto& mats = sc.lattice.materials;  // 0 soft, 1 ground, 2 rock, 3 bedrock (below)
-    const double a1 = 2 * (2 * std::numbers::pi * 2) * (2 * std::numbers::pi * 8) /
-                      (2 * std::numbers::pi * 10);
-    const double a2 = 2 / (2 * std::numbers::pi * 10);
+    const double a1 = colx::column_a1, a2 = colx::column_a2;
     const std::vector<colx::layer_def> L{{161, mats[0]}, {60, mats[1]}, {40, mats[2]}};
     const auto ex = colx::surface_acceleration(L, mats[3], a1, a2, false, 1, 4, 0.5, 0.005, S);
     const auto ey = colx::surface_acceleration(L, mats[3], a1, a2, true, 1, 4, 0.5, 0.005, S);

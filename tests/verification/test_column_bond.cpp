@@ -41,8 +41,7 @@ errors run_column(double D, bool contrast, rayleigh_form form) {
     mats[0].damping = 0.10;
     mats[1].damping = 0.01;
     mats[2].damping = 0.05;
-    below = material::from_engineering("bedrock", 36, 30000, 0.30);
-    below.damping = 0;  // the half-space of the exact solution is elastic
+    below = colx::bedrock();
     mats.push_back(below);
     sc.base_medium = int(mats.size() - 1);
   } else {
@@ -52,13 +51,8 @@ errors run_column(double D, bool contrast, rayleigh_form form) {
   o.threads = 2;
   const run_result r = run_scene(sc, o);
   const std::size_t S = r.receivers.t.size();
-  std::vector<double> ax(S), ay(S);
-  for (std::size_t s = 0; s < S; ++s) {
-    ax[s] = r.receivers.ax(s, 0);
-    ay[s] = r.receivers.ay(s, 0);
-  }
-  const double a1 = 2 * (2 * std::numbers::pi * 2) * (2 * std::numbers::pi * 8) / (2 * std::numbers::pi * 10);
-  const double a2 = 2 / (2 * std::numbers::pi * 10);
+  const auto [ax, ay] = colx::record_of(r.receivers);
+  const double a1 = colx::column_a1, a2 = colx::column_a2;
   const double soft_rows = std::floor((261 - 100 - D / 2) / D + 1e-9) + 1;
   errors e{};
   for (int nominal = 0; nominal < 2; ++nominal) {
