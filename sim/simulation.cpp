@@ -38,11 +38,10 @@ template <class Real, class Stepper>
 struct typed_impl final : simulation::impl {
   Stepper st;
   model<Real>& m;
-  // receivers: identities (a scene with failure may re-sort the particles)
-  std::vector<std::int32_t> rid;
   std::size_t collapse_r = std::size_t(-1);
-  std::shared_ptr<const motion> table;
-  detail::receiver_set<Real> rec;  // the receivers and their records
+  // the receivers (their particles' identities: a scene with failure may
+  // re-sort the particles) and their records
+  detail::receiver_set<Real> rec;
   std::vector<double> u_static;    // the receivers' particles' u in the static state
   // snapshots
   std::vector<std::size_t> real;    ///< storage index of each real particle, in identity order
@@ -95,12 +94,11 @@ struct typed_impl final : simulation::impl {
       rh.names.push_back(rs.name);
       rh.at.push_back({m.x0[i], m.y0[i]});
       rh.particle.push_back(std::size_t(pid));
-      rid.push_back(pid);
+      rec.rid.push_back(pid);
       if (rs.name == sc.collapse.receiver) collapse_r = r;
     }
-    const std::size_t R = rid.size();
-    if (sc.container.enabled) rec.table = table = sc.container.table_x;
-    rec.rid = rid;
+    const std::size_t R = rec.size();
+    if (sc.container.enabled) rec.table = sc.container.table_x;
     res.receivers.filter = rec.set_up(sc, m, per_sample, res.dt);
     u_static.assign(2 * R, 0);
     collapse_report& rep = res.collapse;
@@ -112,7 +110,7 @@ struct typed_impl final : simulation::impl {
     if (opt.progress) print_setup();
   }
 
-  std::size_t pidx(std::size_t r) const { return std::size_t(m.index_of_id[std::size_t(rid[r])]); }
+  std::size_t pidx(std::size_t r) const { return rec.pidx(r); }
   double solver_time() const override { return st.solver_time(); }
   std::size_t solver_steps() const override { return st.solver_steps(); }
 
@@ -156,7 +154,7 @@ struct typed_impl final : simulation::impl {
     if (!attachable)
       throw std::logic_error("simulation::attach_output after the first step (of the run or since restore)");
     std::vector<receiver_point> rpts;
-    for (std::size_t r = 0; r < rid.size(); ++r)
+    for (std::size_t r = 0; r < rec.size(); ++r)
       rpts.push_back({res.receivers.names[r], res.receivers.at[r].x, res.receivers.at[r].y});
     index_real();
     out = detail::open_result_writer(sc, std::move(dir), m, res.kernels, ex->concurrency(), res.dt,
@@ -256,7 +254,7 @@ struct typed_impl final : simulation::impl {
       }
     }
     const auto s = m.state();
-    for (std::size_t r = 0; r < rid.size(); ++r) {
+    for (std::size_t r = 0; r < rec.size(); ++r) {
       u_static[2 * r] = double(s.ux[pidx(r)]);
       u_static[2 * r + 1] = double(s.uy[pidx(r)]);
     }
@@ -290,7 +288,7 @@ struct typed_impl final : simulation::impl {
     rep.stage.push_back(std::int32_t(k + 1));
     rep.amplitude.push_back(k < sc.collapse.stage_amplitude.size() ? sc.collapse.stage_amplitude[k] : 0);
     rep.t_end.push_back(double(step) * res.dt);
-    const std::size_t R = rid.size();
+    const std::size_t R = rec.size();
     double dux = 0, duy = 0;
     if (collapse_r < R) {
       dux = double(s.ux[pidx(collapse_r)]) - u_static[2 * collapse_r];
@@ -412,15 +410,15 @@ struct typed_impl final : simulation::impl {
     a.section("solver");
     st.sol->io_state(a);
     a.section("receivers");
-    std::vector<std::int32_t> ids = rid;
+    std::vector<std::int32_t> ids = rec.rid;
     a.vec(ids);
-    if (ids != rid) a.fail("the receivers' particles differ from those of the scene rebuilt here");
+    if (ids != rec.rid) a.fail("the receivers' particles differ from those of the scene rebuilt here");
     a.vec(u_static);
     rec.io(a);
     a.size(next_stage);
     a.size(stage_first);
     if (a.reading()) {
-      if (u_static.size() != 2 * rid.size() || rec.vb.size() != 2 * rid.size() ||
+      if (u_static.size() != 2 * rec.size() || rec.vb.size() != 2 * rec.size() ||
           next_stage > stage_step.size())
         a.fail("the receivers' or stages' state does not fit the scene");
       index_real();  // the particles may have been re-sorted

@@ -28,14 +28,6 @@ bool segments_meet(point2 p1, point2 p2, point2 q1, point2 q2) {
 
 }  // namespace
 
-double polygon_area(const polygon& p) {
-  double a = 0;
-  const std::size_t n = p.vertices.size();
-  for (std::size_t i = 0, j = n - 1; i < n; j = i++)
-    a += p.vertices[j].x * p.vertices[i].y - p.vertices[i].x * p.vertices[j].y;
-  return std::abs(a) / 2;
-}
-
 /// A simple polygon: at least 3 vertices, no repeated neighbours, edges
 /// meeting only at their shared vertex, an area.
 polygon read_polygon(const table_in& t, std::string_view k) {
@@ -72,19 +64,8 @@ polygon read_polygon(const table_in& t, std::string_view k) {
              "the edge " + at(j) + "-" + at((j + 1) % n) + " meeting the edge " + at(i) + "-" +
                  at((i + 1) % n));
     }
-  if (!(polygon_area(p) > 0)) t.bad(k, "a polygon with an area", "collinear vertices");
+  if (!(p.area() > 0)) t.bad(k, "a polygon with an area", "collinear vertices");
   return p;
-}
-
-bbox bounds(const polygon& p) {
-  bbox b;
-  for (auto v : p.vertices) {
-    b.xmin = std::min(b.xmin, v.x);
-    b.xmax = std::max(b.xmax, v.x);
-    b.ymin = std::min(b.ymin, v.y);
-    b.ymax = std::max(b.ymax, v.y);
-  }
-  return b;
 }
 
 bool is_multiple(double v, double D) {
@@ -92,7 +73,7 @@ bool is_multiple(double v, double D) {
   return std::abs(r - std::round(r)) <= 1e-9 * std::max(1.0, std::abs(r));
 }
 
-void check_container_domain(const table_in& geo, const polygon& p, const bbox& b) {
+void check_container_domain(const table_in& geo, const polygon& p, const polygon::box& b) {
   const std::size_t n = p.vertices.size();
   auto find = [&](double x, double y) {
     for (std::size_t i = 0; i < n; ++i)

@@ -9,11 +9,6 @@
 
 namespace mpsquake::scene_io {
 
-struct bbox {
-  double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin, ymin = xmin, ymax = -xmin;
-};
-bbox bounds(const polygon& p);
-double polygon_area(const polygon& p);
 /// Is v a multiple of D (to 1e-9 relative)?
 bool is_multiple(double v, double D);
 
@@ -24,6 +19,6 @@ polygon read_polygon(const table_in& t, std::string_view k);
 /// A container's table is the domain's bottom edge over its whole width, its
 /// walls the vertical edges rising from both ends of it (refused at
 /// geometry.domain otherwise).
-void check_container_domain(const table_in& geo, const polygon& p, const bbox& b);
+void check_container_domain(const table_in& geo, const polygon& p, const polygon::box& b);
 
 }  // namespace mpsquake::scene_io

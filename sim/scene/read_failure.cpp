@@ -102,7 +102,7 @@ void read_container(const table_in& root, const table_in& geo, scene& sc) {
       if (s.period_x > 0)
         geo.bad("periodic_x", "no periodic x with container.enabled = true (walls at both sides)",
                 "true");
-      check_container_domain(geo, s.domain, bounds(s.domain));
+      check_container_domain(geo, s.domain, s.domain.bounds());
       if (table_stages) report_stages(*table_stages, sc.collapse);
     }
   }

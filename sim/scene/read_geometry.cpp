@@ -24,7 +24,7 @@ struct layer_in {
 
 /// Layers to regions, the way sim/scenes.cpp writes them (see the file's head).
 void read_layers(const table_in& root, const std::vector<const toml::table*>& tables,
-                 const material_names& mats, const bbox& box, lattice_spec& s) {
+                 const material_names& mats, const polygon::box& box, lattice_spec& s) {
   const ctx& c = root.context();
   std::vector<table_in> ts;
   ts.reserve(tables.size());
@@ -86,17 +86,17 @@ table_in read_geometry(const table_in& root, const table_in& lat, scene& sc) {
   table_in geo(c, root.table("geometry", "a [geometry] table"), "geometry", "[geometry]",
                {"domain", "periodic_x", "default_material"});
   s.domain = read_polygon(geo, "domain");
-  const bbox box = bounds(s.domain);
+  const polygon::box box = s.domain.bounds();
   const double re = s.re_over_D * s.D;
   if (!(s.D < std::min(box.xmax - box.xmin, box.ymax - box.ymin)))
     lat.bad("D",
             "a spacing smaller than the domain (" + num(box.xmax - box.xmin) + " m x " +
                 num(box.ymax - box.ymin) + " m)",
             num(s.D));
-  if (polygon_area(s.domain) / (s.D * s.D) > 1e9)
+  if (s.domain.area() / (s.D * s.D) > 1e9)
     lat.bad(
         "D", "a spacing giving at most 1e9 particles (domain area / D^2)",
-        num(s.D) + " (" + approx(polygon_area(s.domain) / (s.D * s.D)) + " particles; is D in m?)");
+        num(s.D) + " (" + approx(s.domain.area() / (s.D * s.D)) + " particles; is D in m?)");
   if (geo.opt_bool("periodic_x", "true or false").value_or(false)) {
     const double P = box.xmax - box.xmin;
     if (!is_multiple(box.xmin, s.D) || !is_multiple(box.xmax, s.D))
@@ -116,7 +116,7 @@ void read_layers_and_regions(const table_in& root, const table_in& geo,
                              const material_names& mats, scene& sc) {
   const ctx& c = root.context();
   lattice_spec& s = sc.lattice;
-  const bbox box = bounds(s.domain);
+  const polygon::box box = s.domain.bounds();
   const auto layer_tables = root.opt_tables("layers", "an array of layer tables ([[layers]])");
   if (root.has("layers") && layer_tables.empty())
     root.bad("layers", "at least one layer (or no layers key)", "an empty array");
