@@ -9,7 +9,9 @@ add_library(mpsquake_sim scenes.cpp
             scene/geometry_checks.cpp scene/read_lattice.cpp scene/read_materials.cpp
             scene/read_geometry.cpp scene/read_failure.cpp scene/read_base.cpp
             scene/read_motion.cpp scene/read_run.cpp
-            run_estimate.cpp output.cpp output_snapshot.cpp result_folder.cpp xdmf.cpp run.cpp scene_body.cpp simulation.cpp simulation_state.cpp)
+            run_estimate.cpp output.cpp output_snapshot.cpp result_folder.cpp xdmf.cpp run.cpp scene_body.cpp simulation.cpp simulation_state.cpp
+            campaign/campaign_file.cpp campaign/design.cpp campaign/store.cpp campaign/sample_run.cpp
+            campaign/campaign_run.cpp campaign/campaign_report.cpp)
 add_library(mpsquake::sim ALIAS mpsquake_sim)
 mpsquake_target_defaults(mpsquake_sim)
 # HDF5 through its imported target: the installed package then names
@@ -18,8 +20,15 @@ mpsquake_target_defaults(mpsquake_sim)
 if(NOT TARGET hdf5::hdf5)
   message(FATAL_ERROR "FindHDF5 did not define the imported target hdf5::hdf5")
 endif()
+# campaigns: the store (SQLite), content hashes (OpenSSL's SHA-256), Sobol
+# points (Boost.Random, header-only)
+find_package(SQLite3 REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(Boost REQUIRED)
 target_link_libraries(mpsquake_sim PUBLIC mpsquake_kernels
-                      PRIVATE tomlplusplus::tomlplusplus hdf5::hdf5)
+                      PRIVATE tomlplusplus::tomlplusplus hdf5::hdf5 SQLite::SQLite3 OpenSSL::Crypto Boost::headers)
+set_source_files_properties(campaign/campaign_file.cpp PROPERTIES COMPILE_DEFINITIONS
+                            "MPSQUAKE_VERSION=\"${PROJECT_VERSION}\"")
 set_target_properties(mpsquake_sim PROPERTIES EXPORT_NAME sim)
 # the code revision recorded in result files (at configure time)
 find_package(Git QUIET)
@@ -33,9 +42,21 @@ set_source_files_properties(run.cpp PROPERTIES COMPILE_DEFINITIONS
                             "MPSQUAKE_REVISION=\"${MPSQUAKE_REVISION}\"")
 
 find_package(CLI11 REQUIRED)
-add_executable(mpsquake main.cpp)
+add_executable(mpsquake main.cpp campaign/campaign_cli.cpp)
 mpsquake_target_defaults(mpsquake)
 target_link_libraries(mpsquake PRIVATE mpsquake_sim CLI11::CLI11)
+# campaigns across machines: on when MPI is found (MPSQUAKE_MPI=OFF to build without)
+find_package(MPI COMPONENTS CXX QUIET)
+option(MPSQUAKE_MPI "mpirun -np N mpsquake campaign ..." ${MPI_CXX_FOUND})
+if(MPSQUAKE_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  target_sources(mpsquake PRIVATE campaign/campaign_mpi.cpp)
+  target_link_libraries(mpsquake PRIVATE MPI::MPI_CXX SQLite::SQLite3)
+  target_compile_definitions(mpsquake PRIVATE MPSQUAKE_MPI=1)
+  message(STATUS "mpsquake: MPI campaigns on (${MPI_CXX_LIBRARIES})")
+else()
+  message(STATUS "mpsquake: MPI campaigns off (no MPI found, or MPSQUAKE_MPI=OFF)")
+endif()
 target_compile_definitions(mpsquake PRIVATE MPSQUAKE_VERSION="${PROJECT_VERSION}"
                            MPSQUAKE_REVISION="${MPSQUAKE_REVISION}")
 # The program finds its plot scripts by a path relative to its own folder
@@ -45,7 +66,7 @@ target_compile_definitions(mpsquake PRIVATE MPSQUAKE_VERSION="${PROJECT_VERSION}
 # take effect without a build).
 include(GNUInstallDirs)
 set(MPSQUAKE_PLOT_SCRIPTS ${PROJECT_SOURCE_DIR}/scripts/plot_receivers.py
-    ${PROJECT_SOURCE_DIR}/scripts/plot_collapse.py CACHE INTERNAL "plot scripts the program calls")
+    ${PROJECT_SOURCE_DIR}/scripts/plot_collapse.py ${PROJECT_SOURCE_DIR}/scripts/plot_campaign.py CACHE INTERNAL "plot scripts the program calls")
 set(MPSQUAKE_SCRIPTS_DIR ${CMAKE_INSTALL_DATADIR}/mpsquake/scripts CACHE INTERNAL "installed plot scripts")
 file(RELATIVE_PATH MPSQUAKE_SCRIPTS_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR}
      ${CMAKE_INSTALL_PREFIX}/${MPSQUAKE_SCRIPTS_DIR})

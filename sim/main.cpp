@@ -8,6 +8,12 @@
 //       after the current step and leaves valid files under their .part
 //       names (exit 130).
 //
+//   mpsquake campaign CAMPAIGN.toml --out DIR [--threads N] [--set key=value ...]
+//            [--shard k/N] [--merge DIR ...] [--report] [--list] [--only I ...]
+//       runs the samples of a campaign file not done yet (docs/campaigns.md),
+//       resuming: DIR/campaign.sqlite holds one row per sample. Under mpirun
+//       (built with MPI) rank 0 hands samples out and writes the store.
+//
 //   mpsquake waves [--threads N] [--precision double|float] [--isa NAME] [--ppw N]...
 //       the elastic wave check: standing P and S waves in a periodic block of
 //       the wave-slope case's soft ground; prints the observed wave speeds
@@ -30,6 +36,7 @@
 #include "mpsquake/sim/run.hpp"
 #include "mpsquake/sim/run_estimate.hpp"
 #include "mpsquake/verification.hpp"
+#include "campaign/campaign_cli.hpp"
 
 #ifndef MPSQUAKE_VERSION
 #define MPSQUAKE_VERSION "unknown"
@@ -228,8 +235,25 @@ int main(int argc, char** argv) {
                 "replace the files of an earlier run in --out (without it such a directory is refused)");
   run->add_flag("--no-limits", no_limits,
                 "run even when the estimate (memory, steps, output size) exceeds this machine's limits");
+  auto* camp = app.add_subcommand("campaign", "run the samples of a campaign file (TOML), resuming, into a store");
+  campaign_cli cc;
+  camp->add_option("campaign", cc.file, "campaign file (TOML); may be left out with --report");
+  camp->add_option("--out", cc.out, "campaign folder (campaign.sqlite, series/, checkpoints/)")->required();
+  camp->add_option("--set", cc.sets, "override a value of the base scene for every sample: key=value");
+  camp->add_option("--threads", threads, "worker threads of the one arena (0: all cores)")
+      ->check(CLI::Range(0u, max_threads));
+  camp->add_option("--shard", cc.shard, "run only the k-th of N shards (k/N; job arrays), merged later with --merge");
+  camp->add_option("--merge", cc.merge, "merge the stores of these campaign folders (shards) into --out");
+  camp->add_option("--only", cc.only, "run only these sample indices (recorded like the others)");
+  camp->add_option("--limit", cc.limit, "run at most this many samples now (the rest stay pending)");
+  camp->add_option("--checkpoint-every", cc.checkpoint_s, "wall seconds between a sample's checkpoints (0: none)")
+      ->check(CLI::NonNegativeNumber);
+  camp->add_flag("--report", cc.report, "write DIR/report.csv and plots of each metric against each parameter");
+  camp->add_flag("--list", cc.list, "print the samples (index, hash, overrides) and stop");
+  camp->add_flag("--retry-failed", cc.retry_failed, "run the samples that failed before again");
+  camp->add_flag("--quiet", cc.quiet, "no progress lines");
   CLI11_PARSE(app, argc, argv);
-  if (!*run && !*info && !*waves) {  // no subcommand: the help, not a run
+  if (!*run && !*info && !*waves && !*camp) {  // no subcommand: the help, not a run
     std::printf("%s", app.help().c_str());
     return 0;
   }
@@ -237,6 +261,15 @@ int main(int argc, char** argv) {
   try {
     if (*run) return run_file(scene_file, out_dir, sets, threads, isa_s, !no_plots, quiet, overwrite,
                               !no_limits, argv[0]);
+    if (*camp) {
+      if (cc.file.empty() && !cc.report) throw std::runtime_error("campaign: give the campaign file (or --report alone)");
+      std::signal(SIGINT, on_signal);
+      std::signal(SIGTERM, on_signal);
+      cc.threads = threads;
+      cc.stop = &g_stop;
+      cc.plot_script = plot_script(argv[0], "plot_campaign.py");
+      return campaign_command(cc, argc, argv);
+    }
     if (*info) {
       std::printf("instruction sets:");
       for (isa i : available_isas()) std::printf(" %s", std::string(isa_name(i)).c_str());
