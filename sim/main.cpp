@@ -252,6 +252,11 @@ int main(int argc, char** argv) {
   camp->add_flag("--list", cc.list, "print the samples (index, hash, overrides) and stop");
   camp->add_flag("--retry-failed", cc.retry_failed, "run the samples that failed before again");
   camp->add_flag("--quiet", cc.quiet, "no progress lines");
+#ifdef MPSQUAKE_MPI
+  camp->footer("Across machines: mpirun -np N mpsquake campaign FILE --out DIR (rank 0 records, the others run samples).");
+#else
+  camp->footer("Built without MPI (MPSQUAKE_MPI=OFF or no MPI found): one process; --shard k/N for job arrays.");
+#endif
   CLI11_PARSE(app, argc, argv);
   if (!*run && !*info && !*waves && !*camp) {  // no subcommand: the help, not a run
     std::printf("%s", app.help().c_str());

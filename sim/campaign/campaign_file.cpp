@@ -495,7 +495,13 @@ campaign_spec load_campaign(const std::filesystem::path& file, const std::vector
   for (const std::string& s : cli_sets) spec.scene_overrides.push_back(s);
 
   // the base scene, checked once, and its receivers and stages against the metrics
-  const scene base = load_scene(spec.scene_file, spec.scene_overrides);
+  scene base;
+  try {
+    base = load_scene(spec.scene_file, spec.scene_overrides);
+  } catch (const scene_error& e) {
+    throw scene_error(r.c.source + ": campaign.scene" + (spec.scene_overrides.empty() ? "" : " (with campaign.set and --set)") +
+                      ": " + e.what());
+  }
   for (std::size_t i = 0; i < spec.metrics.size(); ++i) {
     const campaign_metric& m = spec.metrics[i];
     const std::string key = r.c.source + ": " + elem("metrics", i);

@@ -51,9 +51,11 @@ std::vector<double> sobol_points(std::size_t n, std::size_t dims, std::uint64_t 
     std::mt19937_64 g(seed);
     for (auto& x : shift) x = g();
   }
+  // boost's engine starts at the sequence's second point: the first is 0,
+  // without which the first 2^m points are not a (0, m, s)-net
   std::vector<double> u(n * dims);
   for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t d = 0; d < dims; ++d) u[i * dims + d] = unit(std::uint64_t(s()) ^ shift[d]);
+    for (std::size_t d = 0; d < dims; ++d) u[i * dims + d] = unit((i == 0 ? 0 : std::uint64_t(s())) ^ shift[d]);
   return u;
 }
 

@@ -8,8 +8,9 @@
 // checkpoint_s of wall time, and when the campaign is stopped). A sample
 // with a checkpoint resumes from it: simulation::restore continues bitwise
 // as if never stopped, so the result does not depend on the stops. The
-// chunk is a fixed number of steps, so where an early stop happens does not
-// depend on the wall clock either.
+// chunks end at fixed step counts of the run (multiples of chunk_steps, also
+// after a resume from a stop part way through one), so where an early stop
+// happens does not depend on the wall clock or the stops either.
 #include <hdf5.h>
 #include <unistd.h>
 
@@ -178,7 +179,8 @@ sample_result run_sample(const campaign_spec& spec, const campaign_sample& smp, 
       sim->save(ckpt);
       last_ckpt = clock::now();
     };
-    while (sim->step(chunk_steps)) {
+    // chunks end at multiples of chunk_steps of the run, wherever it was resumed
+    while (sim->step(chunk_steps - sim->steps() % chunk_steps)) {
       if (stop_early && sim->stages().collapse_stage != 0) {
         r.early_stop = true;
         break;

@@ -35,3 +35,13 @@ if(TARGET mpsquake)
                                 ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli_hostile_out PROPERTIES LABELS "unit;hostile" TIMEOUT 900)
 endif()
+
+# Campaigns end to end (tests/cli/test_campaign.sh, about a minute): resume
+# after kill -9 at random moments and after SIGINT, shards merged, 3 MPI
+# ranks (when built with MPI), refusals, a motion axis with time series,
+# NRMSE and --report. Every store is compared row by row with one run.
+if(TARGET mpsquake)
+  add_test(NAME cli_campaign COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_campaign.sh $<TARGET_FILE:mpsquake>
+                             ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli_campaign PROPERTIES LABELS "unit;campaign" TIMEOUT 900)
+endif()
