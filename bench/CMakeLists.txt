@@ -25,3 +25,5 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/surface_wave/CMakeLists.txt)
   add_subdirectory(surface_wave)
 endif()
+
+add_subdirectory(campaign)
