@@ -7,7 +7,8 @@ set -euo pipefail
 pkgs=(g++ cmake make libtbb-dev libeigen3-dev libxsimd-dev libhdf5-dev
       libtomlplusplus-dev libcli11-dev python3-numpy python3-matplotlib python3-h5py
       libsqlite3-dev libssl-dev libboost-dev  # campaigns: the store, content hashes, Sobol points
-      libopenmpi-dev openmpi-bin)            # campaigns across machines (mpirun)
+      libopenmpi-dev openmpi-bin             # campaigns across machines (mpirun)
+      libnlopt-dev)                          # calibration: derivative-free searches
 if [[ ${1:-all} != program ]]; then
   pkgs+=(catch2 libbenchmark-dev)  # tests/, bench/
   pkgs+=(calculix-ccx)  # bench/calculix: the CalculiX reference of wave-slope, tests/calculix

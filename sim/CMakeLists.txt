@@ -11,7 +11,8 @@ add_library(mpsquake_sim scenes.cpp
             scene/read_motion.cpp scene/read_run.cpp
             run_estimate.cpp output.cpp output_snapshot.cpp result_folder.cpp xdmf.cpp run.cpp scene_body.cpp simulation.cpp simulation_state.cpp
             campaign/campaign_file.cpp campaign/design.cpp campaign/store.cpp campaign/sample_run.cpp
-            campaign/campaign_run.cpp campaign/campaign_report.cpp)
+            campaign/campaign_run.cpp campaign/campaign_report.cpp
+            calibration/calibration_file.cpp calibration/search.cpp)
 add_library(mpsquake::sim ALIAS mpsquake_sim)
 mpsquake_target_defaults(mpsquake_sim)
 # HDF5 through its imported target: the installed package then names
@@ -25,8 +26,10 @@ endif()
 find_package(SQLite3 REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(Boost REQUIRED)
+# calibration: NLopt's derivative-free searches (Debian's libnlopt-dev)
+find_package(NLopt REQUIRED)
 target_link_libraries(mpsquake_sim PUBLIC mpsquake_kernels
-                      PRIVATE tomlplusplus::tomlplusplus hdf5::hdf5 SQLite::SQLite3 OpenSSL::Crypto Boost::headers)
+                      PRIVATE tomlplusplus::tomlplusplus hdf5::hdf5 SQLite::SQLite3 OpenSSL::Crypto Boost::headers NLopt::nlopt)
 set_source_files_properties(campaign/campaign_file.cpp PROPERTIES COMPILE_DEFINITIONS
                             "MPSQUAKE_VERSION=\"${PROJECT_VERSION}\"")
 set_target_properties(mpsquake_sim PROPERTIES EXPORT_NAME sim)
@@ -42,7 +45,7 @@ set_source_files_properties(run.cpp PROPERTIES COMPILE_DEFINITIONS
                             "MPSQUAKE_REVISION=\"${MPSQUAKE_REVISION}\"")
 
 find_package(CLI11 REQUIRED)
-add_executable(mpsquake main.cpp campaign/campaign_cli.cpp)
+add_executable(mpsquake main.cpp campaign/campaign_cli.cpp calibration/calibration_cli.cpp)
 mpsquake_target_defaults(mpsquake)
 target_link_libraries(mpsquake PRIVATE mpsquake_sim CLI11::CLI11)
 # campaigns across machines: on when MPI is found (MPSQUAKE_MPI=OFF to build without)
@@ -66,7 +69,8 @@ target_compile_definitions(mpsquake PRIVATE MPSQUAKE_VERSION="${PROJECT_VERSION}
 # take effect without a build).
 include(GNUInstallDirs)
 set(MPSQUAKE_PLOT_SCRIPTS ${PROJECT_SOURCE_DIR}/scripts/plot_receivers.py
-    ${PROJECT_SOURCE_DIR}/scripts/plot_collapse.py ${PROJECT_SOURCE_DIR}/scripts/plot_campaign.py CACHE INTERNAL "plot scripts the program calls")
+    ${PROJECT_SOURCE_DIR}/scripts/plot_collapse.py ${PROJECT_SOURCE_DIR}/scripts/plot_campaign.py
+    ${PROJECT_SOURCE_DIR}/scripts/plot_calibration.py CACHE INTERNAL "plot scripts the program calls")
 set(MPSQUAKE_SCRIPTS_DIR ${CMAKE_INSTALL_DATADIR}/mpsquake/scripts CACHE INTERNAL "installed plot scripts")
 file(RELATIVE_PATH MPSQUAKE_SCRIPTS_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR}
      ${CMAKE_INSTALL_PREFIX}/${MPSQUAKE_SCRIPTS_DIR})

@@ -14,6 +14,11 @@
 //       resuming: DIR/campaign.sqlite holds one row per sample. Under mpirun
 //       (built with MPI) rank 0 hands samples out and writes the store.
 //
+//   mpsquake calibrate CALIBRATION.toml --out DIR [--threads N] [--set key=value ...]
+//       searches the unknowns of a calibration file for its target (a collapse
+//       stage, a metric's value); every evaluation a row of DIR/campaign.sqlite,
+//       so a rerun resumes (docs/calibration.md).
+//
 //   mpsquake waves [--threads N] [--precision double|float] [--isa NAME] [--ppw N]...
 //       the elastic wave check: standing P and S waves in a periodic block of
 //       the wave-slope case's soft ground; prints the observed wave speeds
@@ -257,8 +262,16 @@ int main(int argc, char** argv) {
 #else
   camp->footer("Built without MPI (MPSQUAKE_MPI=OFF or no MPI found): one process; --shard k/N for job arrays.");
 #endif
+  auto* cal = app.add_subcommand("calibrate", "search scene values that meet a target (a collapse stage, a metric)");
+  calibrate_cli kc;
+  cal->add_option("calibration", kc.file, "calibration file (TOML)")->required();
+  cal->add_option("--out", kc.out, "calibration folder (campaign.sqlite of every evaluation, answer.toml, ...)")
+      ->required();
+  cal->add_option("--set", kc.sets, "override a value of the base scene for every evaluation: key=value");
+  cal->add_option("--threads", threads, "worker threads (0: all cores)")->check(CLI::Range(0u, max_threads));
+  cal->add_flag("--quiet", kc.quiet, "no progress lines");
   CLI11_PARSE(app, argc, argv);
-  if (!*run && !*info && !*waves && !*camp) {  // no subcommand: the help, not a run
+  if (!*run && !*info && !*waves && !*camp && !*cal) {  // no subcommand: the help, not a run
     std::printf("%s", app.help().c_str());
     return 0;
   }
@@ -274,6 +287,14 @@ int main(int argc, char** argv) {
       cc.stop = &g_stop;
       cc.plot_script = plot_script(argv[0], "plot_campaign.py");
       return campaign_command(cc, argc, argv);
+    }
+    if (*cal) {
+      std::signal(SIGINT, on_signal);
+      std::signal(SIGTERM, on_signal);
+      kc.threads = threads;
+      kc.stop = &g_stop;
+      kc.plot_script = plot_script(argv[0], "plot_calibration.py");
+      return calibrate_command(kc);
     }
     if (*info) {
       std::printf("instruction sets:");

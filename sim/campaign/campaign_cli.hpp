@@ -29,3 +29,21 @@ int campaign_command(const campaign_cli& c, int argc, char** argv);
 bool launched_by_mpirun();
 
 }  // namespace mpsquake
+
+namespace mpsquake {
+
+struct calibrate_cli {
+  std::string file, out;
+  std::vector<std::string> sets;
+  unsigned threads = 0;
+  bool quiet = false;
+  std::filesystem::path plot_script;
+  const std::atomic<bool>* stop = nullptr;
+};
+
+/// `mpsquake calibrate FILE --out DIR`: runs the search, prints its progress
+/// and answer, writes DIR/calibration.csv, DIR/answer.toml and the plot.
+/// Returns 0 when the target is met, 1 when not, 130 when stopped.
+int calibrate_command(const calibrate_cli& c);
+
+}  // namespace mpsquake

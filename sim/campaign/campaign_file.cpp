@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "../scene/toml_reader.hpp"
+#include "campaign_reader.hpp"
 #include "../state_archive.hpp"
 #include "mpsquake/sim/campaign.hpp"
 #include "mpsquake/sim/run_estimate.hpp"
@@ -240,6 +241,10 @@ struct reader {
     if (ms.empty()) root.missing("metrics", "at least one [[metrics]] table (what each sample records)");
     std::set<std::string> names;
     for (const auto& p : spec.parameters) names.insert(p.name);
+    for (std::size_t i = 0; i < ms.size(); ++i) spec.metrics.push_back(one_metric(*ms[i], elem("metrics", i), names));
+  }
+
+  campaign_metric one_metric(const toml::table& tt, const std::string& path, std::set<std::string>& names) {
     const std::map<std::string, campaign_metric::kind> kinds{
         {"peak_displacement", campaign_metric::kind::peak_displacement},
         {"residual_displacement", campaign_metric::kind::residual_displacement},
@@ -251,8 +256,8 @@ struct reader {
         {"nrmse", campaign_metric::kind::nrmse}};
     std::vector<std::string> kind_names;
     for (auto& [k, v] : kinds) kind_names.push_back(k);
-    for (std::size_t i = 0; i < ms.size(); ++i) {
-      const table_in t(c, *ms[i], elem("metrics", i), "a [[metrics]] table",
+    {
+      const table_in t(c, tt, path, "a metric table",
                        {"name", "kind", "receiver", "component", "quantity", "reference", "column"});
       campaign_metric m;
       m.name = t.string("name", "the metric's column name");
@@ -290,7 +295,7 @@ struct reader {
         for (const char* key : {"quantity", "reference", "column"})
           if (t.has(key)) t.bad(key, std::string("no ") + key + " (only an nrmse metric takes it)", key);
       }
-      spec.metrics.push_back(std::move(m));
+      return m;
     }
   }
 
@@ -440,6 +445,13 @@ std::string sha256_hex(const std::string& bytes, std::size_t digits) {
 
 }  // namespace
 
+campaign_metric detail::read_metric_table(const ctx& c, const toml::table& t, const std::string& path,
+                                          std::set<std::string>& names) {
+  campaign_spec dummy;
+  reader r{c, dummy};
+  return r.one_metric(t, path, names);
+}
+
 bool campaign_metric::decided_at_collapse() const noexcept {
   return what == kind::collapse_stage || what == kind::collapse_time;
 }
@@ -469,6 +481,26 @@ std::string scene_content_hash(const scene& sc) {
   detail::state_archive a;
   detail::io_scene(a, copy);
   return sha256_hex(std::string("mpsquake " MPSQUAKE_VERSION "\n") + a.bytes(), 32);
+}
+
+campaign_sample resolve_sample(const campaign_spec& spec, std::size_t index, std::vector<std::string> overrides,
+                               std::vector<std::string> values, const std::string& what) {
+  campaign_sample s;
+  s.index = index;
+  s.overrides = std::move(overrides);
+  s.values = std::move(values);
+  scene sc;
+  try {
+    sc = load_scene(spec.scene_file, s.overrides);
+  } catch (const scene_error& e) {
+    throw scene_error(spec.file.string() + ": sample " + std::to_string(index) + " (" + what + "): " + e.what());
+  }
+  s.hash = scene_content_hash(sc);
+  const run_estimate est = estimate_run(sc);
+  s.particles = std::size_t(est.particles);
+  s.particle_steps = est.particle_steps;
+  s.memory_bytes = est.memory_bytes;
+  return s;
 }
 
 campaign_spec load_campaign(const std::filesystem::path& file, const std::vector<std::string>& cli_sets) {
@@ -541,17 +573,8 @@ campaign_spec load_campaign(const std::filesystem::path& file, const std::vector
         s.overrides.push_back(spec.motion_key + "={kind = \"file\", path = " + in_quotes(path) + spec.motion_extra + "}");
         own += (own.empty() ? "" : " ") + ("motion " + s.motion);
       }
-      scene sc;
-      try {
-        sc = load_scene(spec.scene_file, s.overrides);
-      } catch (const scene_error& e) {
-        throw scene_error(r.c.source + ": sample " + std::to_string(s.index) + " (" + own + "): " + e.what());
-      }
-      s.hash = scene_content_hash(sc);
-      const run_estimate est = estimate_run(sc);
-      s.particles = std::size_t(est.particles);
-      s.particle_steps = est.particle_steps;
-      s.memory_bytes = est.memory_bytes;
+      s = resolve_sample(spec, s.index, std::move(s.overrides), std::move(s.values), own);
+      s.motion = spec.motion_files.empty() ? std::string() : spec.motion_files[k];
       if (auto [it, fresh] = seen.emplace(s.hash, s.index); !fresh)
         throw scene_error(r.c.source + ": sample " + std::to_string(s.index) + " (" + own +
                           "): expected a scene of its own, got the same scene as sample " + std::to_string(it->second) +

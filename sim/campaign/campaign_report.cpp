@@ -2,6 +2,7 @@
 // merge of the stores of shards (mpsquake/sim/campaign.hpp).
 #include <sqlite3.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -87,6 +88,39 @@ std::size_t campaign_report(const std::filesystem::path& dir, const std::filesys
       std::fprintf(stderr, "campaign: warning: the plots failed (%s); report.csv is written\n", cmd.c_str());
   }
   return rows;
+}
+
+std::map<std::string, stored_sample> read_store(const std::filesystem::path& dir, const campaign_spec& spec) {
+  std::map<std::string, stored_sample> out;
+  const std::filesystem::path file = dir / "campaign.sqlite";
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) return out;
+  db_handle h(file, SQLITE_OPEN_READONLY);
+  std::string cols = "hash, status, message, wall_s, particle_steps, early_stop";
+  for (const auto& m : spec.metrics) cols += ", " + detail::sql_name(m.name);
+  sqlite3_stmt* q = nullptr;
+  if (sqlite3_prepare_v2(h.db, ("SELECT " + cols + " FROM samples").c_str(), -1, &q, nullptr) != SQLITE_OK)
+    throw std::runtime_error(file.string() + ": " + sqlite3_errmsg(h.db));
+  const auto text = [&](int i) {
+    const unsigned char* t = sqlite3_column_text(q, i);
+    return t ? std::string(reinterpret_cast<const char*>(t)) : std::string();
+  };
+  while (sqlite3_step(q) == SQLITE_ROW) {
+    stored_sample s;
+    const std::string st = text(1);
+    for (auto v : {sample_status::pending, sample_status::running, sample_status::done, sample_status::unstable,
+                   sample_status::failed})
+      if (st == status_name(v)) s.status = v;
+    s.message = text(2);
+    s.wall_s = sqlite3_column_double(q, 3);
+    s.particle_steps = sqlite3_column_double(q, 4);
+    s.early_stop = sqlite3_column_int(q, 5) != 0;
+    for (std::size_t k = 0; k < spec.metrics.size(); ++k)
+      s.metrics.push_back(sqlite3_column_type(q, int(6 + k)) == SQLITE_NULL ? NAN : sqlite3_column_double(q, int(6 + k)));
+    out[text(0)] = std::move(s);
+  }
+  sqlite3_finalize(q);
+  return out;
 }
 
 std::size_t campaign_merge(const campaign_spec& spec, const std::vector<std::filesystem::path>& shards,

@@ -144,7 +144,7 @@ campaign_summary run_campaign(const campaign_spec& spec, const campaign_options&
   const auto t0 = clock::now();
   std::filesystem::create_directories(opt.out);
   folder_lock lock(opt.out);
-  detail::campaign_store store(opt.out / "campaign.sqlite", spec, opt.shard, opt.shards);
+  detail::campaign_store store(opt.out / "campaign.sqlite", spec, opt.shard, opt.shards, opt.keep_other_rows);
   const std::string host = opt.host.empty() ? this_host() : opt.host;
 
   campaign_summary sum;

@@ -63,7 +63,8 @@ const char* fixed_columns =
     "overrides TEXT, particle_steps REAL, steps INTEGER, t_end REAL, early_stop INTEGER, series TEXT, "
     "wall_s REAL, resumed INTEGER, host TEXT, updated TEXT";
 
-campaign_store::campaign_store(const std::filesystem::path& file, const campaign_spec& spec, int shard, int shards)
+campaign_store::campaign_store(const std::filesystem::path& file, const campaign_spec& spec, int shard, int shards,
+                               bool keep_other_rows)
     : file_(file), spec_(spec) {
   if (sqlite3_open_v2(file.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, nullptr) !=
       SQLITE_OK) {
@@ -112,7 +113,7 @@ campaign_store::campaign_store(const std::filesystem::path& file, const campaign
     std::map<std::string, const campaign_sample*> now;
     for (const auto& s : spec.expanded) now[s.hash] = &s;
     for (auto& [h, r] : rows) {
-      if (!finished(r.st) || now.count(h)) continue;
+      if (!finished(r.st) || now.count(h) || keep_other_rows) continue;
       std::string what = "sample " + std::to_string(r.idx) + " (" + r.overrides + ")";
       for (const auto& s : spec.expanded)
         if (s.index == r.idx) {

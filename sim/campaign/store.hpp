@@ -31,7 +31,8 @@ class campaign_store {
   /// changed, a sample's scene changed): the campaign file changed what
   /// finished samples ran. `shard`, `shards`: the samples this run may
   /// hold (all when shards = 1).
-  campaign_store(const std::filesystem::path& file, const campaign_spec& spec, int shard = 0, int shards = 1);
+  campaign_store(const std::filesystem::path& file, const campaign_spec& spec, int shard = 0, int shards = 1,
+                 bool keep_other_rows = false);
   ~campaign_store();
   campaign_store(const campaign_store&) = delete;
   campaign_store& operator=(const campaign_store&) = delete;

@@ -45,3 +45,12 @@ if(TARGET mpsquake)
                              ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli_campaign PROPERTIES LABELS "unit;campaign" TIMEOUT 900)
 endif()
+
+# Calibration end to end (tests/cli/test_calibrate.sh, about 30 s): a
+# collapse-stage target met and consistent, its rerun replayed from the
+# store, NLopt recovering two values of a block, bad files.
+if(TARGET mpsquake)
+  add_test(NAME cli_calibrate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_calibrate.sh $<TARGET_FILE:mpsquake>
+                              ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli_calibrate PROPERTIES LABELS "unit;campaign" TIMEOUT 900)
+endif()

@@ -116,6 +116,29 @@ struct campaign_spec {
 /// applied to the base scene before the samples' own overrides.
 campaign_spec load_campaign(const std::filesystem::path& file, const std::vector<std::string>& cli_sets = {});
 
+/// Status of a sample in the store.
+enum class sample_status { pending, running, done, unstable, failed };
+const char* status_name(sample_status s) noexcept;
+
+/// A sample of `spec` from its overrides (the full list, applied to the base
+/// scene in order) and its parameters' values: the scene is read (a
+/// scene_error names `what`, the sample's description, on a bad one) and
+/// the hash and estimates are set. load_campaign makes its samples so; a
+/// search (calibration) makes its own.
+campaign_sample resolve_sample(const campaign_spec& spec, std::size_t index, std::vector<std::string> overrides,
+                               std::vector<std::string> values, const std::string& what);
+
+/// A sample's row as stored.
+struct stored_sample {
+  sample_status status = sample_status::pending;
+  std::string message;
+  std::vector<double> metrics;  ///< as spec.metrics (NaN where empty)
+  double wall_s = 0, particle_steps = 0;
+  bool early_stop = false;
+};
+/// The rows of DIR/campaign.sqlite by hash (empty when there is no store).
+std::map<std::string, stored_sample> read_store(const std::filesystem::path& dir, const campaign_spec& spec);
+
 /// Designs in the unit cube [0, 1)^dims, point-major (n x dims values):
 /// a Latin hypercube (each dimension's n strata hit once, the order of the
 /// strata and the place in each drawn from a seeded mt19937_64 by integer
@@ -130,9 +153,6 @@ std::vector<double> sobol_points(std::size_t n, std::size_t dims, std::uint64_t 
 /// the code version. Hex, 32 digits (SHA-256, truncated).
 std::string scene_content_hash(const scene& sc);
 
-/// Status of a sample in the store.
-enum class sample_status { pending, running, done, unstable, failed };
-const char* status_name(sample_status s) noexcept;
 
 /// The outcome of one sample.
 struct sample_result {
@@ -166,6 +186,9 @@ struct campaign_options {
   std::size_t limit = 0;           ///< run at most this many samples now (0: all), for tests
   bool retry_failed = false;       ///< run failed samples again (else they stay recorded as failed)
   std::string host;                ///< recorded with each row ("": this machine's name)
+  /// Keep finished rows of samples `spec` does not have instead of refusing
+  /// the store (a search's store: its earlier evaluations are a cache).
+  bool keep_other_rows = false;
 };
 
 struct campaign_summary {
