@@ -3,7 +3,7 @@ include(CMakePackageConfigHelpers)
 
 set(_targets mpsquake_kernels)
 if(MPSQUAKE_BUILD_SIM)
-  list(APPEND _targets mpsquake_sim)
+  list(APPEND _targets mpsquake_sim mpsquake_capi)
 endif()
 install(TARGETS ${_targets} EXPORT mpsquakeTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -22,3 +22,7 @@ configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/mpsquakeConfig.cmake.i
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/mpsquakeConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/mpsquakeConfig.cmake ${PROJECT_BINARY_DIR}/mpsquakeConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mpsquake)
+if(TARGET mpsquake_capi)
+  # the C API's pkg-config file (sim/capi/CMakeLists.txt)
+  install(FILES ${PROJECT_BINARY_DIR}/mpsquake.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endif()

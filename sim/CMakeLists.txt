@@ -57,3 +57,6 @@ foreach(_script IN LISTS MPSQUAKE_PLOT_SCRIPTS)
   add_custom_command(TARGET mpsquake POST_BUILD
                      COMMAND ${CMAKE_COMMAND} -E create_symlink ${_script} ${_scripts_dir}/${_name})
 endforeach()
+
+# the C API: libmpsquake.so.1 (sim/capi, include/mpsquake/mpsquake.h)
+add_subdirectory(capi)

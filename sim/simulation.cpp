@@ -178,6 +178,19 @@ struct typed_impl final : simulation::impl {
     return v;
   }
 
+  void add_force_impulse(std::span<const double> fx, std::span<const double> fy) override {
+    if (fx.size() != m.n || fy.size() != m.n)
+      throw std::invalid_argument("simulation::add_force_impulse: expected " + std::to_string(m.n) +
+                                  " forces (one per particle) in fx and fy, got " +
+                                  std::to_string(fx.size()) + " and " + std::to_string(fy.size()));
+    const Real dt = Real(res.dt);
+    for (std::size_t i = 0; i < m.n; ++i) {
+      if (m.inv_m[i] == 0) continue;
+      m.vx[i] += dt * Real(fx[i]) * m.inv_m[i];
+      m.vy[i] += dt * Real(fy[i]) * m.inv_m[i];
+    }
+  }
+
   void snapshot(double t) {
     if (!out) return;
     index_real();
@@ -524,6 +537,9 @@ bool simulation::over() const noexcept { return p_->over; }
 bool simulation::completed() const noexcept { return p_->over && !p_->interrupted; }
 const std::string& simulation::unstable() const noexcept { return p_->res.unstable; }
 particle_state_view simulation::particles() const { return p_->particles(); }
+void simulation::add_force_impulse(std::span<const double> fx, std::span<const double> fy) {
+  p_->add_force_impulse(fx, fy);
+}
 const receiver_history& simulation::receivers() const noexcept { return p_->res.receivers; }
 const collapse_report& simulation::stages() const noexcept { return p_->res.collapse; }
 const run_result& simulation::result() const noexcept { return p_->res; }

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <span>
 #include <string>
 
 #include "mpsquake/sim/simulation.hpp"
@@ -43,6 +44,7 @@ struct simulation::impl {
   virtual bool step(std::size_t count) = 0;
   virtual void attach_output(std::shared_ptr<result_folder> dir) = 0;
   virtual particle_state_view particles() const = 0;
+  virtual void add_force_impulse(std::span<const double> fx, std::span<const double> fy) = 0;
   virtual double solver_time() const = 0;
   virtual std::size_t solver_steps() const = 0;
   /// Saved states: the loop's and the stepper's state, written or read

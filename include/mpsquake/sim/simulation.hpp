@@ -147,6 +147,15 @@ class simulation {
   const std::string& unstable() const noexcept;  ///< the instability message, "" if none
 
   particle_state_view particles() const;
+  /// Coupling with a host's forces (the C API's external force, sim/capi):
+  /// adds dt f_i / m_i to the velocity v^{n-1/2} of each particle i, in the
+  /// storage order of particles() (fx, fy of length particles().n, N per
+  /// unit thickness), before the next step: a kick, the same as adding f to
+  /// that step's force up to round-off. A clamped or rigid particle (1/m = 0)
+  /// does not move. Never called by the run loop itself, so a run that does
+  /// not call it is bitwise what it was. std::invalid_argument on a length
+  /// mismatch.
+  void add_force_impulse(std::span<const double> fx, std::span<const double> fy);
   const receiver_history& receivers() const noexcept;
   const collapse_report& stages() const noexcept;
   /// The run's figures so far (the same as run_scene returns at the end).

@@ -1,0 +1,13 @@
+# The C API from C (include/mpsquake/mpsquake.h, libmpsquake.so).
+if(NOT TARGET mpsquake_capi)
+  return()
+endif()
+enable_language(C)
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+add_executable(test_capi test_capi.c)
+target_link_libraries(test_capi PRIVATE mpsquake_capi Threads::Threads m)
+target_compile_options(test_capi PRIVATE -Wall -Wextra -Wpedantic -ffp-contract=off)
+add_test(NAME capi_unit COMMAND test_capi ${PROJECT_SOURCE_DIR})
+set_tests_properties(capi_unit PROPERTIES LABELS "unit;hostile" TIMEOUT 120)
