@@ -9,6 +9,7 @@ pkgs=(g++ cmake make libtbb-dev libeigen3-dev libxsimd-dev libhdf5-dev
 if [[ ${1:-all} != program ]]; then
   pkgs+=(catch2 libbenchmark-dev)  # tests/, bench/
   pkgs+=(calculix-ccx)  # bench/calculix: the CalculiX reference of wave-slope, tests/calculix
+  pkgs+=(gfortran pkg-config)  # examples/fortran_host.f90 (the C API from Fortran), tests/package: a C consumer through mpsquake.pc
 fi
 missing=()
 for p in "${pkgs[@]}"; do
