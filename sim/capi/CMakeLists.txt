@@ -13,8 +13,10 @@ set_target_properties(mpsquake_capi PROPERTIES OUTPUT_NAME mpsquake EXPORT_NAME 
                       VERSION ${PROJECT_VERSION} SOVERSION 1
                       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
                       LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpsquake.map)
-target_link_options(mpsquake_capi PRIVATE "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/mpsquake.map"
-                    "LINKER:--no-undefined")
+target_link_options(mpsquake_capi PRIVATE "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/mpsquake.map")
+if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")  # a sanitizer's runtime comes with the program
+  target_link_options(mpsquake_capi PRIVATE "LINKER:--no-undefined")
+endif()
 # pkg-config: mpsquake.pc, relative to its own folder (the prefix may move)
 include(GNUInstallDirs)
 file(RELATIVE_PATH MPSQ_PC_TO_PREFIX ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})

@@ -22,7 +22,7 @@ static int g_failures = 0; /* the test program's own counter, not the library's 
 
 /* the Ricker wavelet's velocity e'(t) = A (t - t0) exp(-s^2), s = pi fc (t - t0),
  * in the order of operations of sim/motion.cpp (so bitwise the same) */
-static double host_ricker_velocity(double A, double fc, double t0, double t) {
+static inline double host_ricker_velocity(double A, double fc, double t0, double t) {
   if (t < 0) return 0;
   const double s = 3.141592653589793 * fc * (t - t0);
   return A * (t - t0) * exp(-s * s);
@@ -37,13 +37,13 @@ typedef struct two_thread_job {
   void* ctx;
 } two_thread_job;
 
-static void* two_thread_body(void* p) {
+static inline void* two_thread_body(void* p) {
   two_thread_job* j = (two_thread_job*)p;
   j->task(j->start, j->end, 1, j->ctx);
   return NULL;
 }
 
-static void* two_thread_enqueue(mpsq_task_fn* task, int32_t count, int32_t min_range, void* task_ctx, void* user) {
+static inline void* two_thread_enqueue(mpsq_task_fn* task, int32_t count, int32_t min_range, void* task_ctx, void* user) {
   (void)user;
   int32_t half = count / 2;
   if (half < min_range || count < 2) { /* too small to split: run it here */
@@ -61,7 +61,7 @@ static void* two_thread_enqueue(mpsq_task_fn* task, int32_t count, int32_t min_r
   return j;
 }
 
-static void two_thread_finish(void* user_task, void* user) {
+static inline void two_thread_finish(void* user_task, void* user) {
   (void)user;
   two_thread_job* j = (two_thread_job*)user_task;
   pthread_join(j->th, NULL);
@@ -69,7 +69,7 @@ static void two_thread_finish(void* user_task, void* user) {
 }
 
 /* the library's serial path through the host callbacks: everything inline */
-static void* inline_enqueue(mpsq_task_fn* task, int32_t count, int32_t min_range, void* task_ctx, void* user) {
+static inline void* inline_enqueue(mpsq_task_fn* task, int32_t count, int32_t min_range, void* task_ctx, void* user) {
   (void)min_range;
   int* calls = (int*)user;
   ++*calls;
@@ -77,7 +77,7 @@ static void* inline_enqueue(mpsq_task_fn* task, int32_t count, int32_t min_range
   for (int32_t b = 0; b < count; b += 3) task(b, b + 3 < count ? b + 3 : count, 0, task_ctx);
   return NULL;
 }
-static void inline_finish(void* t, void* u) {
+static inline void inline_finish(void* t, void* u) {
   (void)t;
   (void)u;
 }
