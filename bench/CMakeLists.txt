@@ -25,3 +25,7 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/surface_wave/CMakeLists.txt)
   add_subdirectory(surface_wave)
 endif()
+
+if(TARGET mpsquake_capi)
+  add_subdirectory(capi)  # bench_capi: the C API's boundary
+endif()

@@ -7,7 +7,8 @@
 #  2. move the prefix to another folder (another depth too);
 #  3. build tests/package/consumer (the kernels, and the simulation layer with
 #     its HDF5 and toml++ links; C++ only, and with C enabled) against the
-#     moved prefix and run them;
+#     moved prefix and run them; and tests/package/consumer/consumer_c.c, the
+#     C API built with nothing but `pkg-config --cflags --libs mpsquake`;
 #  4. run the moved `mpsquake`, called through PATH from another folder, on a
 #     small scene: it finds its plot scripts and writes receivers.png (that
 #     check is skipped, saying why, if /usr/bin/python3 has no matplotlib).
@@ -58,6 +59,22 @@ cmake -S "$src/tests/package/consumer" -B "$work/build-c" -DCMAKE_BUILD_TYPE=Rel
 cmake --build "$work/build-c" -j2 --target consumer_sim > "$work/build-c.log" 2>&1 \
   || { tail -30 "$work/build-c.log"; fail "building the consumer with C enabled"; }
 (cd "$work" && "$work/build-c/consumer_sim" "$src/cases/column-1d.toml" "$work/sim-out-c")
+# the C API through pkg-config alone (mpsquake.pc, relative to its folder)
+pc=$(find "$moved" -name mpsquake.pc -path '*/pkgconfig/*' | head -1)
+[[ -n $pc ]] || fail "no mpsquake.pc installed"
+so=$(find "$moved" -name 'libmpsquake.so.1' | head -1)
+[[ -n $so ]] || fail "no libmpsquake.so.1 installed"
+if command -v pkg-config > /dev/null && command -v cc > /dev/null; then
+  pcdir=$(dirname "$pc")
+  flags=$(PKG_CONFIG_PATH=$pcdir pkg-config --cflags --libs mpsquake) || fail "pkg-config mpsquake"
+  [[ $flags == *"$moved/"* ]] || fail "pkg-config gives no path in the moved prefix: $flags"
+  # shellcheck disable=SC2086
+  cc -std=c11 -Wall -Wextra -o "$work/consumer_c" "$src/tests/package/consumer/consumer_c.c" $flags \
+    > "$work/build-pc.log" 2>&1 || { cat "$work/build-pc.log"; fail "building the C consumer with pkg-config"; }
+  LD_LIBRARY_PATH=$(dirname "$so") "$work/consumer_c" || fail "the C consumer (pkg-config) failed"
+else
+  echo "skip: the pkg-config C consumer: no pkg-config or cc (scripts/deps.sh installs pkg-config)"
+fi
 echo "ok: consumers built and run against the moved prefix"
 
 # 4. the moved program, through PATH, from another folder
