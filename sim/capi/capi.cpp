@@ -255,7 +255,7 @@ namespace {
 // --- a scene: the simulation object
 struct scene_sim final : mpsq_sim {
   std::unique_ptr<simulation> sim;
-  std::size_t n() const override { return sim->particles().n; }
+  std::size_t n() const override { return sim->result().particles; }  // noexcept, = particles().n
   double time() const override { return sim->time(); }
   double dt() const override { return sim->dt(); }
   double duration() const override { return sim->duration(); }
@@ -499,8 +499,8 @@ MPSQ_API mpsq_status mpsq_create_from_arrays(const mpsq_body* b, const mpsq_opti
     bool damped = false;
     for (const material& mt : mats) damped = damped || mt.damping > 0;
     if (damped) h->m.set_rayleigh(b->rayleigh_f1_hz, b->rayleigh_f2_hz);
-    const dt_estimate est = estimate_stable_dt(h->m);
-    h->ex = make_executor(o);
+    h->ex = make_executor(o);  // the stable-step estimate runs on the host's threads too
+    const dt_estimate est = estimate_stable_dt(h->m, {}, h->ex.get());
     h->sol = std::make_unique<elastic_solver<double>>(h->m, b->dt_factor * est.dt_limit, est, *h->ex);
     h->dur = b->duration;
     h->total = b->duration > 0 ? std::size_t(std::llround(b->duration / h->sol->dt())) : 0;

@@ -22,3 +22,7 @@ target_link_libraries(test_capi_threads PRIVATE mpsquake_capi Threads::Threads m
 target_compile_options(test_capi_threads PRIVATE -Wall -Wextra -Wpedantic -ffp-contract=off)
 add_test(NAME capi_threads COMMAND test_capi_threads ${PROJECT_SOURCE_DIR})
 set_tests_properties(capi_threads PROPERTIES LABELS "unit" TIMEOUT 300)
+
+# under the tsan preset: oneTBB's uninstrumented scheduler only (tsan.supp)
+set_tests_properties(capi_unit capi_threads PROPERTIES ENVIRONMENT
+                     "TSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/tsan.supp halt_on_error=1")
