@@ -8,7 +8,9 @@
 //    a small scene (~300 particles) and a large one (~100 k), both serial so
 //    the boundary is all that differs. Rounds alternate C++ / C API to share
 //    the machine's noise; the best round of each is reported, in steps/s and
-//    particle-steps/s (items per second), with the per-step difference.
+//    particle-steps/s (items per second), with the per-step difference and
+//    the median and range of the rounds' ratios.
+//    The floor of any call: mpsq_time in a loop.
 // 2. Two handles stepped at once on two std::threads against one after the
 //    other (each serial): the wall-clock speed-up of the no-global-state API.
 #include <mpsquake/mpsquake.h>
@@ -61,11 +63,11 @@ int main() {
   // 100,224 particles (D = 0.25 m, 24 m wide, the case's 261 m)
   const std::vector<scene_case> cases = {
       {"small", {"lattice.D=4", "geometry.domain=[[0,0],[32,0],[32,150],[0,150]]", "receivers.0.y=150",
-                 "run.duration_s=1000"}, 20000},
+                 "run.duration_s=1000"}, 10000},
       {"large", {"lattice.D=0.25", "geometry.domain=[[0,0],[24,0],[24,261],[0,261]]", "receivers.0.x=12",
-                 "run.duration_s=1"}, 40},
+                 "run.duration_s=1"}, 20},
   };
-  const int rounds = 5;
+  const int rounds = 9;
   std::printf("bench_capi: mpsquake C API %s (header %d), serial executor; best of %d alternating rounds\n",
               mpsq_version_string(), MPSQ_VERSION, rounds);
   std::printf("%-6s %9s %8s %-8s %14s %18s %14s\n", "scene", "particles", "steps", "path", "steps/s",
@@ -82,28 +84,49 @@ int main() {
     direct.step(c.steps / 10 + 1);
     mpsq_step(api, c.steps / 10 + 1);
     double best_cpp = 1e30, best_c = 1e30;
+    std::vector<double> ratio;  // C API / C++ of each round
     for (int r = 0; r < rounds; ++r) {
       auto t0 = clk::now();
       for (std::size_t k = 0; k < c.steps; ++k) direct.step(1);
-      best_cpp = std::min(best_cpp, since(t0));
+      const double w_cpp = since(t0);
       t0 = clk::now();
       for (std::size_t k = 0; k < c.steps; ++k)
         if (mpsq_step(api, 1) != MPSQ_OK) {
           std::fprintf(stderr, "bench_capi: %s\n", mpsq_last_error(api));
           return 1;
         }
-      best_c = std::min(best_c, since(t0));
+      const double w_c = since(t0);
+      best_cpp = std::min(best_cpp, w_cpp);
+      best_c = std::min(best_c, w_c);
+      ratio.push_back(w_c / w_cpp);
     }
+    std::sort(ratio.begin(), ratio.end());
     const bool same = direct.time() == mpsq_time(api);
     for (int p = 0; p < 2; ++p) {
       const double w = p ? best_c : best_cpp;
       std::printf("%-6s %9.0f %8zu %-8s %14.1f %18.4g %14.3f\n", c.name, n, c.steps, p ? "C API" : "C++",
                   double(c.steps) / w, n * double(c.steps) / w, 1e6 * w / double(c.steps));
     }
-    std::printf("%-6s C API - C++: %+.3f us/step (%+.2f %%)%s\n", c.name,
-                1e6 * (best_c - best_cpp) / double(c.steps), 100 * (best_c / best_cpp - 1),
+    std::printf("%-6s C API - C++: best %+.3f us/step (%+.2f %%); per round C API / C++ median %.4f, range "
+                "%.4f..%.4f%s\n",
+                c.name, 1e6 * (best_c - best_cpp) / double(c.steps), 100 * (best_c / best_cpp - 1),
+                ratio[ratio.size() / 2], ratio.front(), ratio.back(),
                 same ? "" : "  (the two are at different times: check)");
     mpsq_destroy(api);
+  }
+
+  // the floor of a call across the boundary: a query that does no work
+  {
+    mpsq_sim* s = open_c(cases[0]);
+    if (!s) return 1;
+    const std::size_t calls = 20000000;
+    volatile double sink = 0;
+    auto t0 = clk::now();
+    for (std::size_t k = 0; k < calls; ++k) sink = sink + mpsq_time(s);
+    const double w = since(t0);
+    std::printf("call floor: mpsq_time %.2f ns per call (%zu calls; %.3g calls/s)\n", 1e9 * w / double(calls),
+                calls, double(calls) / w);
+    mpsq_destroy(s);
   }
 
   // two handles on two threads against one after the other
