@@ -137,8 +137,9 @@ typedef struct mpsq_material {
 } mpsq_material;
 
 /** A body from the host's arrays; the library copies them (the host may
- *  free them after the create call). Bonds are those of the lattice
- *  builder: every pair closer than re = re_over_D * D. */
+ *  free them after the create call). Bonds: those of the lattice builder
+ *  (every pair closer than re = re_over_D * D), or the host's own list, a
+ *  subset of those pairs (e.g. with cracks or joints cut by the host). */
 typedef struct mpsq_body {
   size_t n;                  /**< particles */
   const double* x;           /**< n reference positions (m) */
@@ -150,6 +151,11 @@ typedef struct mpsq_body {
   double re_over_D;          /**< influence radius over D (2.1 is typical) */
   double period_x;           /**< > 0: periodic in x with this period (m) */
   const uint8_t* fixed;      /**< NULL or n flags: 1 clamps the particle */
+  /** NULL: every pair closer than re is bonded. Else n_bonds pairs
+   *  (bonds[2k], bonds[2k+1]) of particle indices, each pair closer than re
+   *  (in either order, duplicates allowed); only these are bonded. */
+  const int32_t* bonds;
+  size_t n_bonds;
   double rayleigh_f1_hz;     /**< Rayleigh reference frequencies, used when a material is damped */
   double rayleigh_f2_hz;
   double dt_factor;          /**< time step = dt_factor times the stable limit, in (0, 1] */

@@ -333,6 +333,80 @@ struct body_sim final : mpsq_sim {
   }
 };
 
+// Keeps only the host's bonds (mpsq_body.bonds) of the lattice builder's
+// table (general layout): in each particle's slots the kept bonds move to
+// the front in their order, the rest become the builder's empty slots (the
+// particle itself, |r0| = re, an inv_r0 just below 1/re: weight exactly 0).
+void keep_bonds(model<double>& m, const mpsq_body* b) {
+  if (b->bonds == nullptr)
+    throw api_error(MPSQ_ERR_NULL, "mpsq_body.bonds: expected " + std::to_string(b->n_bonds) + " pairs, got NULL");
+  const std::size_t n = m.n;
+  std::vector<std::vector<std::int32_t>> wanted(n);  // by identity: the partner identities
+  for (std::size_t k = 0; k < b->n_bonds; ++k) {
+    const std::int32_t i = b->bonds[2 * k], j = b->bonds[2 * k + 1];
+    if (i < 0 || j < 0 || std::size_t(i) >= n || std::size_t(j) >= n || i == j)
+      throw api_error(MPSQ_ERR_ARGUMENT, "mpsq_body.bonds[" + std::to_string(k) + "] = (" + std::to_string(i) + ", " +
+                                             std::to_string(j) + "): expected two different particles in 0.." +
+                                             std::to_string(n - 1));
+    wanted[std::size_t(i)].push_back(j);
+    wanted[std::size_t(j)].push_back(i);
+  }
+  for (auto& w : wanted) std::sort(w.begin(), w.end());
+  auto is_wanted = [&](std::int32_t a, std::int32_t c) {
+    const auto& w = wanted[std::size_t(a)];
+    return std::binary_search(w.begin(), w.end(), c);
+  };
+  // every host bond must be one of the builder's pairs (closer than re)
+  std::vector<std::size_t> found(n, 0);
+  const double pad_inv = (1 / m.re) * (1 - 1e-3);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int32_t a = m.id[i];
+    int kept = 0;
+    for (int k = 0; k < m.nbonds[i]; ++k) {
+      const std::size_t off = m.slot(k, i);
+      const std::size_t j = std::size_t(m.nbr[off]);
+      if (!is_wanted(a, m.id[j])) continue;
+      const std::size_t to = m.slot(kept++, i);
+      m.nbr[to] = m.nbr[off];
+      m.r0x[to] = m.r0x[off];
+      m.r0y[to] = m.r0y[off];
+      m.inv_r0[to] = m.inv_r0[off];
+    }
+    for (int k = kept; k < m.slots; ++k) {
+      const std::size_t off = m.slot(k, i);
+      m.nbr[off] = index_t<double>(i);
+      m.r0x[off] = m.re;
+      m.r0y[off] = 0;
+      m.inv_r0[off] = pad_inv;
+    }
+    m.nbonds[i] = kept;
+    found[std::size_t(a)] = std::size_t(kept);
+  }
+  for (std::size_t a = 0; a < n; ++a) {
+    auto& w = wanted[a];
+    const std::size_t distinct = std::size_t(std::unique(w.begin(), w.end()) - w.begin());
+    if (found[a] != distinct) {
+      const std::size_t ia = std::size_t(m.index_of_id[a]);
+      auto kept_partner = [&](std::int32_t c) {
+        for (int k = 0; k < m.nbonds[ia]; ++k)
+          if (m.id[std::size_t(m.nbr[m.slot(k, ia)])] == c) return true;
+        return false;
+      };
+      for (std::size_t k = 0; k < b->n_bonds; ++k) {  // name the first bond not in the table
+        const std::int32_t i = b->bonds[2 * k], j = b->bonds[2 * k + 1];
+        if (std::size_t(i) != a && std::size_t(j) != a) continue;
+        if (kept_partner(std::size_t(i) == a ? j : i)) continue;
+        const double d = std::hypot(b->x[j] - b->x[i], b->y[j] - b->y[i]);
+        throw api_error(MPSQ_ERR_ARGUMENT, "mpsq_body.bonds[" + std::to_string(k) + "] = (" + std::to_string(i) + ", " +
+                                               std::to_string(j) + "): expected a pair closer than re = " +
+                                               std::to_string(m.re) + " m, got particles " + std::to_string(d) +
+                                               " m apart (across the period if periodic_x)");
+      }
+    }
+  }
+  m.compute_runs();
+}
+
 template <class F>
 mpsq_status guarded(mpsq_sim* s, F&& f) {
   if (s == nullptr) return MPSQ_ERR_NULL;
@@ -493,6 +567,7 @@ MPSQ_API mpsq_status mpsq_create_from_arrays(const mpsq_body* b, const mpsq_opti
     }
     auto h = std::make_unique<body_sim>();
     h->m = build_from_points<double>(pts, mi, mats, b->D, b->re_over_D, b->period_x, 0, 0, false);
+    if (b->bonds != nullptr || b->n_bonds > 0) keep_bonds(h->m, b);
     if (b->fixed != nullptr)
       for (std::size_t pid = 0; pid < b->n; ++pid)
         if (b->fixed[pid] != 0) h->m.fix(std::size_t(h->m.index_of_id[pid]));

@@ -284,6 +284,65 @@ static void test_arrays(void) {
   CHECK(u2[tip] == 0);
   mpsq_destroy(s);
 
+  /* the host's own bonds: all the builder's pairs given = bitwise the same
+   * body; the bar cut at x = 2 m (no bond across) lets its free half fly */
+  {
+    static int32_t pairs[2 * NX * NY * 16];
+    size_t np = 0, np_cut = 0;
+    for (int a = 0; a < NX * NY; ++a)
+      for (int c = a + 1; c < NX * NY; ++c)
+        if (hypot(x[c] - x[a], y[c] - y[a]) < 2.1 * 0.1) {
+          pairs[2 * np] = a;
+          pairs[2 * np + 1] = c;
+          ++np;
+        }
+    mpsq_body g = b;
+    g.bonds = pairs;
+    g.n_bonds = np;
+    mpsq_sim* sb = NULL;
+    char e2[512];
+    CHECK(mpsq_create_from_arrays(&g, NULL, &sb, e2, sizeof e2) == MPSQ_OK);
+    mpsq_state(sb, &v);
+    for (size_t i = 0; i < v.n; ++i) fy[i] = v.id[i] == tip ? 1000 : 0;
+    CHECK(mpsq_set_external_force(sb, fx, fy, NX * NY) == MPSQ_OK && mpsq_step(sb, 500) == MPSQ_OK);
+    CHECK(mpsq_copy_field(sb, MPSQ_FIELD_UY, u2, NX * NY) == MPSQ_OK);
+    CHECK(memcmp(u1, u2, sizeof u1) == 0);
+    mpsq_destroy(sb);
+    for (size_t k = 0; k < np; ++k)
+      if ((x[pairs[2 * k]] < 2.0) == (x[pairs[2 * k + 1]] < 2.0)) {
+        pairs[2 * np_cut] = pairs[2 * k];
+        pairs[2 * np_cut + 1] = pairs[2 * k + 1];
+        ++np_cut;
+      }
+    CHECK(np_cut < np);
+    g.n_bonds = np_cut;
+    CHECK(mpsq_create_from_arrays(&g, NULL, &sb, e2, sizeof e2) == MPSQ_OK);
+    mpsq_state(sb, &v);
+    for (size_t i = 0; i < v.n; ++i) fy[i] = v.id[i] == tip ? 1000 : 0;
+    CHECK(mpsq_set_external_force(sb, fx, fy, NX * NY) == MPSQ_OK && mpsq_step(sb, 500) == MPSQ_OK);
+    CHECK(mpsq_copy_field(sb, MPSQ_FIELD_UY, u2, NX * NY) == MPSQ_OK);
+    /* no bond across the cut: the clamped half feels nothing (exactly 0),
+     * the free half moves; uncut, the clamped half bends too */
+    int still = 1;
+    for (int i = 0; i < NX * NY; ++i)
+      if (x[i] < 2.0) still &= u2[i] == 0;
+    CHECK(still);
+    CHECK(u2[tip] > 1e-4 && u1[NX / 2 - 2] != 0);
+    mpsq_destroy(sb);
+    /* a bond beyond re, a bond to itself, out of range, NULL with a count */
+    pairs[0] = 0;
+    pairs[1] = NX - 1;
+    g.n_bonds = 1;
+    CHECK(mpsq_create_from_arrays(&g, NULL, &sb, e2, sizeof e2) == MPSQ_ERR_ARGUMENT && strstr(e2, "bonds[0]") &&
+          strstr(e2, "closer than re"));
+    pairs[1] = 0;
+    CHECK(mpsq_create_from_arrays(&g, NULL, &sb, e2, sizeof e2) == MPSQ_ERR_ARGUMENT && strstr(e2, "bonds[0]"));
+    pairs[1] = NX * NY;
+    CHECK(mpsq_create_from_arrays(&g, NULL, &sb, e2, sizeof e2) == MPSQ_ERR_ARGUMENT);
+    g.bonds = NULL;
+    CHECK(mpsq_create_from_arrays(&g, NULL, &sb, e2, sizeof e2) == MPSQ_ERR_NULL && sb == NULL);
+  }
+
   /* hostile bodies */
   char err[512];
   mpsq_sim* t = (mpsq_sim*)&t;
