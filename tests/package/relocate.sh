@@ -56,9 +56,10 @@ cmake --build "$work/build" -j2 > "$work/build.log" 2>&1 || { tail -30 "$work/bu
 cmake -S "$src/tests/package/consumer" -B "$work/build-c" -DCMAKE_BUILD_TYPE=Release -DENABLE_C=ON \
       -DUSE_FIND_PACKAGE=ON -DUSE_SIM=ON -DCMAKE_PREFIX_PATH="$moved" > "$work/configure-c.log" 2>&1 \
   || { cat "$work/configure-c.log"; fail "configuring the consumer with C enabled"; }
-cmake --build "$work/build-c" -j2 --target consumer_sim > "$work/build-c.log" 2>&1 \
+cmake --build "$work/build-c" -j2 --target consumer_sim consumer_capi > "$work/build-c.log" 2>&1 \
   || { tail -30 "$work/build-c.log"; fail "building the consumer with C enabled"; }
 (cd "$work" && "$work/build-c/consumer_sim" "$src/cases/column-1d.toml" "$work/sim-out-c")
+"$work/build-c/consumer_capi" || fail "the C consumer (mpsquake::capi) failed"  # its RUNPATH finds libmpsquake.so.1
 # the C API through pkg-config alone (mpsquake.pc, relative to its folder)
 pc=$(find "$moved" -name mpsquake.pc -path '*/pkgconfig/*' | head -1)
 [[ -n $pc ]] || fail "no mpsquake.pc installed"

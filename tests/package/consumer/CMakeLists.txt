@@ -26,3 +26,8 @@ if(USE_SIM)
   target_compile_features(consumer_sim PRIVATE cxx_std_20)
   target_link_libraries(consumer_sim PRIVATE mpsquake::sim)
 endif()
+# the C API through the CMake package (with C enabled): mpsquake::capi
+if(ENABLE_C AND TARGET mpsquake::capi)
+  add_executable(consumer_capi consumer_c.c)
+  target_link_libraries(consumer_capi PRIVATE mpsquake::capi)
+endif()
