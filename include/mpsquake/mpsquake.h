@@ -165,6 +165,13 @@ typedef struct mpsq_body {
 MPSQ_API mpsq_status mpsq_create_from_arrays(const mpsq_body* body, const mpsq_options* opt,
                                              mpsq_sim** out, char* err, size_t err_len);
 
+/** A scene's result files (receivers.csv, result.h5, result.xmf:
+ *  docs/result-files.md) into directory `dir` from now on, as
+ *  `mpsquake run --out dir` writes them; before the first step only, and
+ *  refused (MPSQ_ERR_IO, naming the folder) where another run writes or
+ *  holds its files. Completed at mpsq_destroy. */
+MPSQ_API mpsq_status mpsq_attach_output(mpsq_sim* s, const char* dir);
+
 /** Frees the handle (NULL: nothing). Result files, if any, are closed. */
 MPSQ_API void mpsq_destroy(mpsq_sim* s);
 

@@ -209,6 +209,7 @@ struct mpsq_sim {
   virtual void receivers(mpsq_receiver_view& r) const = 0;
   virtual const char* receiver_name(std::size_t r) const = 0;
   virtual void kick(std::span<const double> fx, std::span<const double> fy) = 0;
+  virtual void attach_output(const char* dir) = 0;
 
   /// Steps to t on the step grid (step k at k dt); to the end for t at or
   /// past the duration.
@@ -291,6 +292,18 @@ struct scene_sim final : mpsq_sim {
     return r < h.names.size() ? h.names[r].c_str() : nullptr;
   }
   void kick(std::span<const double> fx, std::span<const double> fy) override { sim->add_force_impulse(fx, fy); }
+  void attach_output(const char* dir) override {
+    if (sim->steps() > 0 || sim->over())
+      throw api_error(MPSQ_ERR_STATE, "mpsq_attach_output: expected before the first step, got a handle at step " +
+                                          std::to_string(sim->steps()));
+    try {
+      sim->attach_output(std::filesystem::path(dir));
+    } catch (const std::logic_error&) {
+      throw;
+    } catch (const std::runtime_error& e) {  // the folder: taken, not writable, ...
+      throw api_error(MPSQ_ERR_IO, e.what());
+    }
+  }
 };
 
 // --- a body from arrays: the kernel library's model and elastic_solver
@@ -323,6 +336,9 @@ struct body_sim final : mpsq_sim {
   }
   void receivers(mpsq_receiver_view& r) const override { r = mpsq_receiver_view{}; }
   const char* receiver_name(std::size_t) const override { return nullptr; }
+  void attach_output(const char*) override {
+    throw api_error(MPSQ_ERR_STATE, "mpsq_attach_output: a body from arrays has no result files (read its views)");
+  }
   void kick(std::span<const double> fx, std::span<const double> fy) override {
     const double h = sol->dt();
     for (std::size_t i = 0; i < m.n; ++i) {
@@ -587,6 +603,14 @@ MPSQ_API mpsq_status mpsq_create_from_arrays(const mpsq_body* b, const mpsq_opti
     write_err(err, err_len, msg);
     return st;
   }
+}
+
+MPSQ_API mpsq_status mpsq_attach_output(mpsq_sim* s, const char* dir) {
+  return guarded(s, [&] {
+    need(dir, "mpsq_attach_output: dir");
+    s->attach_output(dir);
+    return MPSQ_OK;
+  });
 }
 
 MPSQ_API void mpsq_destroy(mpsq_sim* s) {

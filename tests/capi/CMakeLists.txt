@@ -13,7 +13,9 @@ endif()
 add_executable(test_capi test_capi.c)
 target_link_libraries(test_capi PRIVATE mpsquake_capi Threads::Threads m)
 target_compile_options(test_capi PRIVATE -Wall -Wextra -Wpedantic -ffp-contract=off)
-add_test(NAME capi_unit COMMAND test_capi ${PROJECT_SOURCE_DIR})
+# OUT_DIR is emptied first: the test writes result files there
+set(_out ${CMAKE_CURRENT_BINARY_DIR}/capi_unit_out)
+add_test(NAME capi_unit COMMAND sh -c "rm -rf '${_out}' && exec '$<TARGET_FILE:test_capi>' '${PROJECT_SOURCE_DIR}' '${_out}'")
 set_tests_properties(capi_unit PROPERTIES LABELS "unit;hostile" TIMEOUT 120)
 
 # no global state: two handles on two host threads = each alone, bitwise

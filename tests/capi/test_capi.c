@@ -4,7 +4,7 @@
  * wrong, never a dead process. Also: every executor gives the same bits,
  * the host's base input equals the scene's own motion bitwise, external
  * forces move a body from arrays.
- *   test_capi SOURCE_DIR   (CTest capi_unit, label unit) */
+ *   test_capi SOURCE_DIR OUT_DIR   (CTest capi_unit, label unit) */
 #include "capi_test_util.h"
 
 static char scene_path[4096];
@@ -129,6 +129,31 @@ static void test_scene_handle(void) {
   CHECK(mpsq_receivers(s, &r) == MPSQ_OK && r.n_samples > 50);
   free(buf);
   mpsq_destroy(s);
+}
+
+/* result files as mpsquake run writes them */
+static char out_dir[4096];
+static void test_output(void) {
+  mpsq_sim* s = open_scene(NULL);
+  if (!s) return;
+  CHECK(mpsq_attach_output(s, NULL) == MPSQ_ERR_NULL);
+  CHECK(mpsq_attach_output(s, "/proc/no/such/place") == MPSQ_ERR_IO);
+  CHECK(strstr(mpsq_last_error(s), "/proc/no/such/place") != NULL);
+  CHECK(mpsq_attach_output(s, out_dir) == MPSQ_OK);
+  mpsq_sim* t = open_scene(NULL); /* the same folder, taken by s */
+  CHECK(mpsq_attach_output(t, out_dir) == MPSQ_ERR_IO);
+  CHECK(mpsq_step(t, 1) == MPSQ_OK && mpsq_attach_output(t, out_dir) == MPSQ_ERR_STATE);
+  mpsq_destroy(t);
+  CHECK(mpsq_run_until(s, 1e9) == MPSQ_OK);
+  mpsq_destroy(s);
+  char f[4200];
+  snprintf(f, sizeof f, "%s/receivers.csv", out_dir);
+  FILE* csv = fopen(f, "r");
+  CHECK(csv != NULL);
+  int lines = 0;
+  for (int ch; csv && (ch = fgetc(csv)) != EOF;) lines += ch == '\n';
+  if (csv) fclose(csv);
+  CHECK(lines > 100); /* header and a row per sample (5 ms over 1 s) */
 }
 
 /* the surface record of a handle stepped to its end */
@@ -382,11 +407,12 @@ static void test_arrays(void) {
 }
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    fprintf(stderr, "usage: test_capi SOURCE_DIR\n");
+  if (argc < 3) {
+    fprintf(stderr, "usage: test_capi SOURCE_DIR OUT_DIR (OUT_DIR: a new folder for result files)\n");
     return 2;
   }
   snprintf(scene_path, sizeof scene_path, "%s/cases/column-1d.toml", argv[1]);
+  snprintf(out_dir, sizeof out_dir, "%s", argv[2]);
   test_version();
   test_hostile_create();
   test_null_handle();
@@ -394,6 +420,7 @@ int main(int argc, char** argv) {
   test_executors_bitwise();
   test_host_base_input();
   test_arrays();
+  test_output();
   if (g_failures) fprintf(stderr, "%d checks failed\n", g_failures);
   else printf("test_capi: all checks passed\n");
   return g_failures ? 1 : 0;

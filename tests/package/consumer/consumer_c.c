@@ -40,7 +40,7 @@ int main(void) {
     fprintf(stderr, "consumer_c: %s\n", mpsq_last_error(s));
     return 1;
   }
-  printf("consumer_c: mpsquake %s through pkg-config: %d particles, 200 steps, tip uy = %.6g m\n",
+  printf("consumer_c: mpsquake %s: %d particles, 200 steps, tip uy = %.6g m\n",
          mpsq_version_string(), N, uy[N - 1]);
   mpsq_destroy(s);
   return uy[N - 1] > 0 ? 0 : 1;
