@@ -8,7 +8,6 @@
 module mpsquake_f
   use, intrinsic :: iso_c_binding
   implicit none
-  private :: c_strlen
 
   ! mpsq_status
   integer(c_int), parameter :: MPSQ_OK = 0, MPSQ_ERR_NULL = 1, MPSQ_ERR_ARGUMENT = 2, &
@@ -35,7 +34,56 @@ module mpsquake_f
      type(c_ptr) :: t, acc, vel, disp
   end type mpsq_receiver_view
 
+  type, bind(c) :: mpsq_material
+     real(c_double) :: density, shear_modulus, lame_lambda, damping_ratio
+  end type mpsq_material
+
+  !> A body from the host's arrays (c_loc of target arrays; see mpsquake.h)
+  type, bind(c) :: mpsq_body
+     integer(c_size_t) :: n
+     type(c_ptr) :: x, y            ! real(c_double)(n)
+     type(c_ptr) :: material        ! integer(c_int32_t)(n), 0-based material indices
+     type(c_ptr) :: materials       ! type(mpsq_material)(n_materials)
+     integer(c_size_t) :: n_materials
+     real(c_double) :: D, re_over_D, period_x
+     type(c_ptr) :: fixed           ! c_null_ptr or integer(c_int8_t)(n): 1 clamps
+     type(c_ptr) :: bonds           ! c_null_ptr or integer(c_int32_t)(2, n_bonds), 0-based
+     integer(c_size_t) :: n_bonds
+     real(c_double) :: rayleigh_f1_hz, rayleigh_f2_hz, dt_factor, duration
+  end type mpsq_body
+
+  !> Pointers into the library's arrays, storage order, valid until the next step
+  type, bind(c) :: mpsq_state_view
+     integer(c_size_t) :: n
+     integer(c_int32_t) :: single_precision
+     type(c_ptr) :: id, material, x0, y0
+     type(c_ptr) :: ux, uy, theta, vx, vy
+     type(c_ptr) :: ux_f, uy_f, theta_f, vx_f, vy_f
+  end type mpsq_state_view
+
   interface
+     integer(c_int) function mpsq_create_from_arrays(body, opt, out, err, err_len) &
+          bind(c, name="mpsq_create_from_arrays")
+       import :: c_int, c_char, c_ptr, c_size_t, mpsq_options, mpsq_body
+       type(mpsq_body), intent(in) :: body
+       type(mpsq_options), intent(in) :: opt
+       type(c_ptr), intent(out) :: out
+       character(kind=c_char), dimension(*), intent(out) :: err
+       integer(c_size_t), value :: err_len
+     end function mpsq_create_from_arrays
+
+     integer(c_int) function mpsq_state(s, view) bind(c, name="mpsq_state")
+       import :: c_int, c_ptr, mpsq_state_view
+       type(c_ptr), value :: s
+       type(mpsq_state_view), intent(out) :: view
+     end function mpsq_state
+
+     integer(c_int) function mpsq_attach_output(s, dir) bind(c, name="mpsq_attach_output")
+       import :: c_int, c_ptr, c_char
+       type(c_ptr), value :: s
+       character(kind=c_char), dimension(*), intent(in) :: dir
+     end function mpsq_attach_output
+
      integer(c_int) function mpsq_version() bind(c, name="mpsq_version")
        import :: c_int
      end function mpsq_version
