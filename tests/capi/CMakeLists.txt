@@ -28,3 +28,7 @@ set_tests_properties(capi_threads PROPERTIES LABELS "unit" TIMEOUT 300)
 # under the tsan preset: oneTBB's uninstrumented scheduler only (tsan.supp)
 set_tests_properties(capi_unit capi_threads PROPERTIES ENVIRONMENT
                      "TSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/tsan.supp halt_on_error=1")
+
+# the ABI surface: SONAME, only mpsq_* exported, all of the header's
+add_test(NAME capi_exports COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh $<TARGET_FILE:mpsquake_capi>)
+set_tests_properties(capi_exports PROPERTIES LABELS "unit" TIMEOUT 60)
