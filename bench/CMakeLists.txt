@@ -27,3 +27,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/surface_wave/CMakeLists.txt)
 endif()
 
 add_subdirectory(campaign)
+
+if(TARGET mpsquake_capi)
+  add_subdirectory(capi)  # bench_capi: the C API's boundary
+endif()
