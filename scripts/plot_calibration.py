@@ -36,8 +36,12 @@ def main():
     ax = axes[0]
     if len(unknowns) == 1:
         u = unknowns[0]
+        collapse = metric == "collapse_stage"
+        top = max([float(r[metric]) for r in rows if r[metric] != "nan"] + [0]) + 1
+        # a slope that stood (stage 0) is the strongest: drawn above every stage
+        yv = lambda r: top if collapse and float(r[metric]) == 0 else float(r[metric])
         for stage, mk, col in (("coarse", "s", "tab:gray"), ("fine", "o", "tab:blue")):
-            pts = [(float(r[u]), float(r[metric])) for r in rows if r["stage"] == stage and r[metric] != "nan"]
+            pts = [(float(r[u]), yv(r)) for r in rows if r["stage"] == stage and r[metric] != "nan"]
             if pts:
                 ax.plot(*zip(*pts), mk, color=col, ms=6, label=f"{stage} ({len(pts)})", alpha=0.8)
         m = re.search(r"lower = \[([^,]+), ([^\]]+)\]\s*upper = \[([^,]+), ([^\]]+)\]", ans)
@@ -53,7 +57,10 @@ def main():
         if min(xs) > 0 and max(xs) / min(xs) > 5:
             ax.set_xscale("log")
         ax.set_xlabel(u)
-        ax.set_ylabel(metric + (" (0: stood)" if metric == "collapse_stage" else ""))
+        ax.set_ylabel(metric)
+        if collapse:
+            ticks = list(range(1, int(top)))
+            ax.set_yticks(ticks + [top], [str(t) for t in ticks] + ["stood"])
         ax.legend(fontsize=8)
         axes[1].plot(range(1, len(rows) + 1), xs, "o-", ms=4)
         axes[1].set_ylabel(u)

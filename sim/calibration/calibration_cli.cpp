@@ -52,7 +52,7 @@ int calibrate_command(const calibrate_cli& c) {
   // the evaluations, in the order the search asked for them
   std::string csv = "n,stage";
   for (const auto& u : spec.unknowns) csv += "," + u.name;
-  csv += "," + spec.metric.name + ",status,from_store,wall_s,particle_steps,early_stop\n";
+  csv += "," + spec.metric.name + ",status,from_store,wall_s,particle_steps,early_stop,members\n";
   for (std::size_t i = 0; i < r.evaluations.size(); ++i) {
     const auto& e = r.evaluations[i];
     char b[64];
@@ -64,8 +64,8 @@ int calibrate_command(const calibrate_cli& c) {
     std::snprintf(b, sizeof b, ",%.10g", e.metric);
     csv += b;
     csv += "," + e.status + "," + (e.from_store ? "1" : "0");
-    std::snprintf(b, sizeof b, ",%.3f,%.6g,%d\n", e.wall_s, e.particle_steps, int(e.early_stop));
-    csv += b;
+    std::snprintf(b, sizeof b, ",%.3f,%.6g,%d,", e.wall_s, e.particle_steps, int(e.early_stop));
+    csv += b + e.members + "\n";
   }
   write_file(std::filesystem::path(c.out) / "calibration.csv", csv);
 

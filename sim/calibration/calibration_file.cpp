@@ -57,7 +57,7 @@ calibration_spec load_calibration(const std::filesystem::path& file, const std::
   {
     const table_in t(c, root.table("calibration", "the [calibration] table"), "calibration", "[calibration]",
                      {"scene", "set", "coarse_set", "rel_tol", "coarse_rel_tol", "coarse_widen", "max_evaluations",
-                      "checkpoint_s", "parallel"});
+                      "checkpoint_s", "parallel", "ensemble", "jitter"});
     spec.scene_file = c.dir / t.string("scene", "the base scene file (a path relative to this file)");
     spec.scene_overrides = set_list(c, t, "set");
     for (const auto& s : cli_sets) spec.scene_overrides.push_back(s);
@@ -80,6 +80,11 @@ calibration_spec load_calibration(const std::filesystem::path& file, const std::
     positive("parallel", par, 1, 64, "an integer in [1, 64] (candidates per round)");
     if (par != std::floor(par)) t.bad("parallel", "an integer in [1, 64] (candidates per round)", num(par));
     spec.parallel = std::size_t(par);
+    double ens = double(spec.ensemble);
+    positive("ensemble", ens, 1, 101, "an integer in [1, 101] (runs per point)");
+    if (ens != std::floor(ens)) t.bad("ensemble", "an integer in [1, 101] (runs per point)", num(ens));
+    spec.ensemble = std::size_t(ens);
+    positive("jitter", spec.jitter, 0, 0.5, "a relative spread in [0, 0.5]");
   }
   const auto us = root.opt_tables("unknowns", "[[unknowns]] tables");
   if (us.empty()) root.missing("unknowns", "at least one [[unknowns]] table (a scene key with bounds)");

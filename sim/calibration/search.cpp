@@ -49,6 +49,12 @@ std::string short_num(double v) {
 class evaluator {
  public:
   evaluator(const calibration_spec& spec, const calibration_options& opt) : spec_(spec), opt_(opt) {
+    if (spec.target == calibration_spec::target_kind::collapse_stage) {  // a slope that stood: the strongest
+      order_ = [](double m) { return m == 0 ? std::numeric_limits<double>::infinity() : m; };
+      unorder_ = [](double m) { return std::isinf(m) ? 0.0 : m; };
+    } else {
+      order_ = unorder_ = [](double m) { return m; };
+    }
     cs_.file = spec.file;
     cs_.text = spec.text;
     cs_.scene_file = spec.scene_file;
@@ -71,23 +77,30 @@ class evaluator {
   /// Evaluates `xs` at `stage` ("coarse" or "fine"): their metric (NaN when
   /// a sample is unstable or failed).
   std::vector<double> run(const std::string& stage, const std::vector<std::vector<double>>& xs) {
-    std::vector<std::size_t> batch;  // positions in cs_.expanded (which grows)
-    for (const auto& x : xs) {
-      std::vector<std::string> over = spec_.scene_overrides, values;
-      if (stage == "coarse") over.insert(over.end(), spec_.coarse_overrides.begin(), spec_.coarse_overrides.end());
-      std::string what = stage;
-      for (std::size_t k = 0; k < x.size(); ++k) {
-        values.push_back(num_text(x[k]));
-        over.push_back(spec_.unknowns[k].key + "=" + values.back());
-        what += " " + over.back();
+    // each point's ensemble: its members at x (1 + jitter (2 j / (n - 1) - 1)), j = 0 .. n - 1
+    const std::size_t n = std::max<std::size_t>(1, spec_.ensemble);
+    std::vector<std::size_t> batch;  // positions in cs_.expanded (which grows), n per point
+    for (const auto& x : xs)
+      for (std::size_t j = 0; j < n; ++j) {
+        const double f = n == 1 ? 1.0 : 1.0 + spec_.jitter * (2.0 * double(j) / double(n - 1) - 1.0);
+        std::vector<std::string> over = spec_.scene_overrides, values;
+        if (stage == "coarse") over.insert(over.end(), spec_.coarse_overrides.begin(), spec_.coarse_overrides.end());
+        std::string what = stage;
+        for (std::size_t k = 0; k < x.size(); ++k) {
+          const auto& u = spec_.unknowns[k];
+          values.push_back(num_text(std::clamp(x[k] * f, u.min, u.max)));
+          over.push_back(u.key + "=" + values.back());
+          what += " " + over.back();
+        }
+        cs_.expanded.push_back(resolve_sample(cs_, cs_.expanded.size(), over, values, what));
+        batch.push_back(cs_.expanded.size() - 1);
       }
-      cs_.expanded.push_back(resolve_sample(cs_, cs_.expanded.size(), over, values, what));
-      batch.push_back(cs_.expanded.size() - 1);
-    }
     // the store's samples: this batch (the earlier ones are recorded)
     campaign_spec now = cs_;
     now.expanded.clear();
-    for (std::size_t i : batch) now.expanded.push_back(cs_.expanded[i]);
+    std::set<std::string> in_batch;  // a member clipped to a bound may repeat another: run it once
+    for (std::size_t i : batch)
+      if (in_batch.insert(cs_.expanded[i].hash).second) now.expanded.push_back(cs_.expanded[i]);
     campaign_options o;
     o.out = opt_.out;
     o.threads = opt_.threads;
@@ -107,24 +120,38 @@ class evaluator {
     }
     std::vector<double> out;
     std::string line;
-    for (std::size_t i = 0; i < batch.size(); ++i) {
-      const campaign_sample& s = cs_.expanded[batch[i]];
-      const stored_sample& r = stored_.at(s.hash);
+    for (std::size_t i = 0; i < xs.size(); ++i) {
       calibration_evaluation e;
       e.stage = stage;
       e.x = xs[i];
-      e.status = status_name(r.status);
-      e.metric = r.status == sample_status::done ? r.metrics.at(0) : NAN;
-      e.from_store = stored_before_.count(s.hash) > 0;
-      e.wall_s = r.wall_s;
-      e.particle_steps = r.particle_steps;
-      e.early_stop = r.early_stop;
+      e.from_store = true;
+      std::vector<double> ms;  // the members' metrics, in the metric's order
+      std::size_t done = 0;
+      for (std::size_t j = 0; j < n; ++j) {
+        const campaign_sample& s = cs_.expanded[batch[i * n + j]];
+        const stored_sample& r = stored_.at(s.hash);
+        const double m = r.status == sample_status::done ? r.metrics.at(0) : NAN;
+        if (r.status == sample_status::done) {
+          ++done;
+          ms.push_back(order_(m));
+        }
+        e.members += (j ? " " : "") + (r.status == sample_status::done ? short_num(m) : std::string(status_name(r.status)));
+        e.from_store = e.from_store && stored_before_.count(s.hash) > 0;
+        e.wall_s += r.wall_s;
+        e.particle_steps += r.particle_steps;
+        e.early_stop = e.early_stop || r.early_stop;
+      }
+      // the median member (the lower middle one of an even count); NaN unless most members finished
+      std::sort(ms.begin(), ms.end());
+      e.status = 2 * done > n ? "done" : "failed";
+      e.metric = e.status == "done" ? unorder_(ms[(ms.size() - 1) / 2]) : NAN;
       evaluations.push_back(e);
       out.push_back(e.metric);
       std::string x;
       for (double v : e.x) x += (x.empty() ? "" : ", ") + short_num(v);
       line += std::string(line.empty() ? "" : "; ") + "(" + x + ") -> " +
-              (e.status == "done" ? short_num(e.metric) : e.status) + (e.from_store ? " (stored)" : "");
+              (e.status == "done" ? short_num(e.metric) : e.status) + (n > 1 ? " [" + e.members + "]" : "") +
+              (e.from_store ? " (stored)" : "");
     }
     if (opt_.progress) {
       std::string names;
@@ -139,6 +166,7 @@ class evaluator {
   std::vector<calibration_evaluation> evaluations;
 
  private:
+  std::function<double(double)> order_, unorder_;
   const calibration_spec& spec_;
   const calibration_options& opt_;
   campaign_spec cs_;

@@ -71,6 +71,24 @@ cmp <(cut -d, -f1-4 first-calibration.csv) <(cut -d, -f1-4 st/calibration.csv) |
 echo "ok: the rerun replays the search from the store (0 run now): the same evaluations and answer"
 [[ -s st/calibration.png ]] || ! /usr/bin/python3 -c "import matplotlib" 2>/dev/null || fail "no calibration.png"
 
+# an ensemble per point: the median of 3 runs at c (1 - 0.5 %), c, c (1 + 0.5 %)
+sed 's/^parallel = 2/parallel = 2\nensemble = 3\njitter = 0.005\nmax_evaluations = 8/' stage.toml > ens.toml
+rc=0
+"$EXE" calibrate ens.toml --out ens > ens.log 2>&1 || rc=$?
+[[ $rc -le 1 ]] || { cat ens.log; fail "ensemble calibration: exit $rc"; }
+/usr/bin/python3 - <<'PY' || { cat ens.log; fail "ensemble calibration: medians"; }
+import csv, sqlite3
+rows = list(csv.DictReader(open("ens/calibration.csv")))
+n = sqlite3.connect("ens/campaign.sqlite").execute("select count(*) from samples").fetchone()[0]
+assert len(rows) < n <= 3 * len(rows), (n, len(rows))  # members clipped to a bound coincide
+for r in rows:
+    m = [float(x) for x in r["members"].split()]
+    key = lambda s: float("inf") if s == 0 else s
+    med = sorted(m, key=key)[1]
+    assert float(r["collapse_stage"]) == med, (r, med)
+print(f"ok: ensembles of 3: {len(rows)} points, {n} runs, medians of the members as recorded")
+PY
+
 # NLopt: recover G and h of a block from a run's receivers.csv
 cat > block.toml <<TOML
 name = "block"

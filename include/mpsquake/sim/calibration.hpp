@@ -56,6 +56,13 @@ struct calibration_spec {
   /// Candidates per round of a bracketing search (a property of the file,
   /// not of --threads, so that a rerun asks for the same evaluations).
   std::size_t parallel = 2;
+  /// Each point evaluated as an ensemble of `ensemble` runs at the unknowns
+  /// times 1 + jitter (2 j / (ensemble - 1) - 1), j = 0 .. ensemble - 1, its
+  /// metric their median: for a response that is sensitive to small changes
+  /// (the collapse stage of a brittle slope), the typical outcome near the
+  /// point instead of one draw (1: the point alone).
+  std::size_t ensemble = 1;
+  double jitter = 0.01;
   double checkpoint_s = 300;
 };
 
@@ -71,7 +78,8 @@ struct calibration_options {
 struct calibration_evaluation {
   std::string stage;        ///< "coarse" or "fine"
   std::vector<double> x;    ///< the unknowns' values
-  double metric = 0;        ///< the metric (collapse stage; 0: stood)
+  double metric = 0;        ///< the metric (collapse stage; 0: stood); the ensemble's median
+  std::string members;      ///< the ensemble's metrics, space-separated
   std::string status;       ///< done, unstable, failed
   bool from_store = false;  ///< found done in the store (not run now)
   double wall_s = 0, particle_steps = 0;
