@@ -28,67 +28,44 @@ std::vector<std::string> set_list(const ctx& c, const table_in& t, const char* k
   return out;
 }
 
-}  // namespace
-
-calibration_spec load_calibration(const std::filesystem::path& file, const std::vector<std::string>& cli_sets) {
-  calibration_spec spec;
-  spec.file = file;
-  {
-    std::error_code ec;
-    if (std::filesystem::is_directory(file, ec)) throw scene_error(file.string() + ": is a directory, expected a calibration file");
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw scene_error(file.string() + ": expected a calibration file (.toml), got no readable file");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    spec.text = ss.str();
-  }
-  ctx c;
-  c.source = file.string();
-  c.dir = file.parent_path();
-  toml::table doc;
-  try {
-    doc = toml::parse(spec.text, c.source);
-  } catch (const toml::parse_error& e) {
-    const auto& b = e.source().begin;
-    throw scene_error(c.source + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
-                      ": expected valid TOML, got a parse error: " + std::string(e.description()));
-  }
-  const table_in root(c, doc, "", "the calibration file", {"calibration", "unknowns", "target"});
-  {
+void read_settings(const ctx& c, const table_in& root, const std::vector<std::string>& cli_sets,
+                   calibration_spec& spec) {
     const table_in t(c, root.table("calibration", "the [calibration] table"), "calibration", "[calibration]",
-                     {"scene", "set", "coarse_set", "rel_tol", "coarse_rel_tol", "coarse_widen", "max_evaluations",
-                      "checkpoint_s", "parallel", "ensemble", "jitter"});
-    spec.scene_file = c.dir / t.string("scene", "the base scene file (a path relative to this file)");
-    spec.scene_overrides = set_list(c, t, "set");
-    for (const auto& s : cli_sets) spec.scene_overrides.push_back(s);
-    spec.coarse_overrides = set_list(c, t, "coarse_set");
-    const auto positive = [&](const char* k, double& v, double lo, double hi, const char* what) {
-      if (auto x = t.opt_number(k, what)) {
-        if (!(*x >= lo && *x <= hi)) t.bad(k, what, num(*x));
-        v = *x;
-      }
-    };
-    positive("rel_tol", spec.rel_tol, 1e-6, 0.5, "a relative tolerance in [1e-6, 0.5]");
-    positive("coarse_rel_tol", spec.coarse_rel_tol, 1e-6, 0.5, "a relative tolerance in [1e-6, 0.5]");
-    positive("coarse_widen", spec.coarse_widen, 1.0, 10.0, "a factor in [1, 10]");
-    positive("checkpoint_s", spec.checkpoint_s, 0, 1e9, "wall seconds >= 0");
-    double n = double(spec.max_evaluations);
-    positive("max_evaluations", n, 1, 1e5, "an integer in [1, 1e5]");
-    if (n != std::floor(n)) t.bad("max_evaluations", "an integer in [1, 1e5]", num(n));
-    spec.max_evaluations = std::size_t(n);
-    double par = double(spec.parallel);
-    positive("parallel", par, 1, 64, "an integer in [1, 64] (candidates per round)");
-    if (par != std::floor(par)) t.bad("parallel", "an integer in [1, 64] (candidates per round)", num(par));
-    spec.parallel = std::size_t(par);
-    double ens = double(spec.ensemble);
-    positive("ensemble", ens, 1, 101, "an integer in [1, 101] (runs per point)");
-    if (ens != std::floor(ens)) t.bad("ensemble", "an integer in [1, 101] (runs per point)", num(ens));
-    spec.ensemble = std::size_t(ens);
-    positive("jitter", spec.jitter, 0, 0.5, "a relative spread in [0, 0.5]");
-  }
+                   {"scene", "set", "coarse_set", "rel_tol", "coarse_rel_tol", "coarse_widen", "max_evaluations",
+                    "checkpoint_s", "parallel", "ensemble", "jitter"});
+  spec.scene_file = c.dir / t.string("scene", "the base scene file (a path relative to this file)");
+  spec.scene_overrides = set_list(c, t, "set");
+  for (const auto& s : cli_sets) spec.scene_overrides.push_back(s);
+  spec.coarse_overrides = set_list(c, t, "coarse_set");
+  const auto positive = [&](const char* k, double& v, double lo, double hi, const char* what) {
+    if (auto x = t.opt_number(k, what)) {
+      if (!(*x >= lo && *x <= hi)) t.bad(k, what, num(*x));
+      v = *x;
+    }
+  };
+  positive("rel_tol", spec.rel_tol, 1e-6, 0.5, "a relative tolerance in [1e-6, 0.5]");
+  positive("coarse_rel_tol", spec.coarse_rel_tol, 1e-6, 0.5, "a relative tolerance in [1e-6, 0.5]");
+  positive("coarse_widen", spec.coarse_widen, 1.0, 10.0, "a factor in [1, 10]");
+  positive("checkpoint_s", spec.checkpoint_s, 0, 1e9, "wall seconds >= 0");
+  double n = double(spec.max_evaluations);
+  positive("max_evaluations", n, 1, 1e5, "an integer in [1, 1e5]");
+  if (n != std::floor(n)) t.bad("max_evaluations", "an integer in [1, 1e5]", num(n));
+  spec.max_evaluations = std::size_t(n);
+  double par = double(spec.parallel);
+  positive("parallel", par, 1, 64, "an integer in [1, 64] (candidates per round)");
+  if (par != std::floor(par)) t.bad("parallel", "an integer in [1, 64] (candidates per round)", num(par));
+  spec.parallel = std::size_t(par);
+  double ens = double(spec.ensemble);
+  positive("ensemble", ens, 1, 101, "an integer in [1, 101] (runs per point)");
+  if (ens != std::floor(ens)) t.bad("ensemble", "an integer in [1, 101] (runs per point)", num(ens));
+  spec.ensemble = std::size_t(ens);
+  positive("jitter", spec.jitter, 0, 0.5, "a relative spread in [0, 0.5]");
+  
+}
+
+void read_unknowns(const ctx& c, const table_in& root, std::set<std::string>& names, calibration_spec& spec) {
   const auto us = root.opt_tables("unknowns", "[[unknowns]] tables");
   if (us.empty()) root.missing("unknowns", "at least one [[unknowns]] table (a scene key with bounds)");
-  std::set<std::string> names;
   for (std::size_t i = 0; i < us.size(); ++i) {
     const table_in t(c, *us[i], elem("unknowns", i), "an [[unknowns]] table", {"key", "name", "min", "max", "log"});
     calibration_unknown u;
@@ -102,6 +79,9 @@ calibration_spec load_calibration(const std::filesystem::path& file, const std::
     if (u.log && u.min <= 0) t.bad("min", "a bound > 0 (log = true)", num(u.min));
     spec.unknowns.push_back(u);
   }
+}
+
+void read_target(const ctx& c, const table_in& root, std::set<std::string>& names, calibration_spec& spec) {
   const table_in t(c, root.table("target", "the [target] table"), "target", "[target]",
                    {"collapse_stage", "metric", "value", "minimise"});
   if (t.has("collapse_stage")) {
@@ -129,7 +109,10 @@ calibration_spec load_calibration(const std::filesystem::path& file, const std::
       spec.value = t.number("value", "the value the metric should take");
     }
   }
-  // the base scene and the metric's receiver, checked once
+}
+
+// the base scene and the metric's receiver, checked once
+void check_against_scene(const ctx& c, const calibration_spec& spec) {
   scene base;
   try {
     base = load_scene(spec.scene_file, spec.scene_overrides);
@@ -148,6 +131,23 @@ calibration_spec load_calibration(const std::filesystem::path& file, const std::
       std::size_t(spec.stage) > base.collapse.stage_end_s.size())
     throw scene_error(c.source + ": target.collapse_stage: expected a stage of the table motion (1 to " +
                       std::to_string(base.collapse.stage_end_s.size()) + "), got " + std::to_string(spec.stage));
+}
+
+}  // namespace
+
+calibration_spec load_calibration(const std::filesystem::path& file, const std::vector<std::string>& cli_sets) {
+  calibration_spec spec;
+  spec.file = file;
+  ctx c;
+  c.source = file.string();
+  c.dir = file.parent_path();
+  const toml::table doc = detail::read_toml_file(file, "a calibration file (.toml)", spec.text);
+  const table_in root(c, doc, "", "the calibration file", {"calibration", "unknowns", "target"});
+  read_settings(c, root, cli_sets, spec);
+  std::set<std::string> names;
+  read_unknowns(c, root, names, spec);
+  read_target(c, root, names, spec);
+  check_against_scene(c, spec);
   return spec;
 }
 

@@ -445,6 +445,17 @@ std::string sha256_hex(const std::string& bytes, std::size_t digits) {
 
 }  // namespace
 
+toml::table detail::read_toml_file(const std::filesystem::path& file, const char* what, std::string& text) {
+  text = read_text(file, what);
+  try {
+    return toml::parse(text, file.string());
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw scene_error(file.string() + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
+                      ": expected valid TOML, got a parse error: " + std::string(e.description()));
+  }
+}
+
 campaign_metric detail::read_metric_table(const ctx& c, const toml::table& t, const std::string& path,
                                           std::set<std::string>& names) {
   campaign_spec dummy;
@@ -506,18 +517,10 @@ campaign_sample resolve_sample(const campaign_spec& spec, std::size_t index, std
 campaign_spec load_campaign(const std::filesystem::path& file, const std::vector<std::string>& cli_sets) {
   campaign_spec spec;
   spec.file = file;
-  spec.text = read_text(file, "a campaign file (.toml)");
+  const toml::table doc = detail::read_toml_file(file, "a campaign file (.toml)", spec.text);
   reader r{ctx{}, spec};
   r.c.source = file.string();
   r.c.dir = file.parent_path();
-  toml::table doc;
-  try {
-    doc = toml::parse(spec.text, r.c.source);
-  } catch (const toml::parse_error& e) {
-    const auto& b = e.source().begin;
-    throw scene_error(r.c.source + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
-                      ": expected valid TOML, got a parse error: " + std::string(e.description()));
-  }
   const table_in root(r.c, doc, "", "the campaign file", {"campaign", "parameters", "motions", "metrics"});
   r.campaign_table(root);
   r.parameters(root);

@@ -108,23 +108,8 @@ void master(const campaign_spec& spec, const campaign_options& opt, int ranks, c
   const auto t0 = clock::now();
   std::filesystem::create_directories(opt.out);
   detail::campaign_store store(opt.out / "campaign.sqlite", spec, opt.shard, opt.shards);
-  std::vector<std::size_t> todo;
-  for (std::size_t i = 0; i < spec.expanded.size(); ++i) {
-    const campaign_sample& s = spec.expanded[i];
-    if (!in_shard(s, opt.shard, opt.shards)) continue;
-    ++sum.samples;
-    auto it = store.statuses().find(s.hash);
-    const sample_status st = it == store.statuses().end() ? sample_status::pending : it->second;
-    if (st == sample_status::done || st == sample_status::unstable || (st == sample_status::failed && !opt.retry_failed)) {
-      ++sum.skipped;
-      continue;
-    }
-    todo.push_back(i);
-  }
-  std::stable_sort(todo.begin(), todo.end(), [&](std::size_t a, std::size_t b) {
-    return spec.expanded[a].particle_steps > spec.expanded[b].particle_steps;
-  });
-  if (opt.limit && todo.size() > opt.limit) todo.resize(opt.limit);
+  std::vector<std::size_t> todo;  // positions in spec.expanded
+  for (const campaign_sample* s : detail::samples_to_run(spec, store, opt, sum)) todo.push_back(std::size_t(s - spec.expanded.data()));
   if (opt.progress)
     std::fprintf(stderr, "campaign (MPI, %d ranks: rank 0 records, %d run samples): %zu samples (%zu done before), "
                  "%zu to run, store %s\n", ranks, ranks - 1, sum.samples, sum.skipped, todo.size(), store.file().c_str());

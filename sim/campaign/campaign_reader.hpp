@@ -1,6 +1,7 @@
 // sim/campaign/campaign_reader.hpp: pieces of the campaign file's reader that
 // other readers share (the calibration file's target metric).
 #pragma once
+#include <filesystem>
 #include <set>
 #include <string>
 
@@ -8,6 +9,11 @@
 #include "mpsquake/sim/campaign.hpp"
 
 namespace mpsquake::detail {
+
+/// The text of `file` (into `text`) parsed as TOML; a scene_error naming the
+/// file (and line) when it cannot be read or parsed. `what` says what was
+/// expected ("a campaign file (.toml)").
+toml::table read_toml_file(const std::filesystem::path& file, const char* what, std::string& text);
 
 /// One metric table (the keys of a [[metrics]] table) at `path`; its name
 /// must not be in `names` (added to it).

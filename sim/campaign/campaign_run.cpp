@@ -26,6 +26,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <functional>
 #include <cstdio>
 #include <mutex>
 #include <sqlite3.h>
@@ -71,6 +72,36 @@ class folder_lock {
 
  private:
   int fd_ = -1;
+};
+
+// A line every progress_interval seconds from a thread of its own, until stop().
+class progress_line {
+ public:
+  progress_line(const campaign_options& opt, std::function<void()> print) {
+    if (!opt.progress) return;
+    t_ = std::thread([this, dt = opt.progress_interval, print = std::move(print)] {
+      std::unique_lock<std::mutex> l(m_);
+      while (!cv_.wait_for(l, std::chrono::duration<double>(dt), [&] { return over_; })) print();
+    });
+  }
+  ~progress_line() { stop(); }
+  progress_line(const progress_line&) = delete;
+  progress_line& operator=(const progress_line&) = delete;
+  void stop() {
+    if (!t_.joinable()) return;
+    {
+      std::lock_guard<std::mutex> l(m_);
+      over_ = true;
+    }
+    cv_.notify_all();
+    t_.join();
+  }
+
+ private:
+  std::mutex m_;
+  std::condition_variable cv_;
+  bool over_ = false;
+  std::thread t_;
 };
 
 std::string this_host() {
@@ -135,19 +166,8 @@ void detail::run_slots(const campaign_spec& spec, const campaign_options& opt, u
   });
 }
 
-bool in_shard(const campaign_sample& s, int shard, int shards) noexcept {
-  return shards <= 1 || int(s.index % std::size_t(shards)) == shard;
-}
-
-campaign_summary run_campaign(const campaign_spec& spec, const campaign_options& opt) {
-  using clock = std::chrono::steady_clock;
-  const auto t0 = clock::now();
-  std::filesystem::create_directories(opt.out);
-  folder_lock lock(opt.out);
-  detail::campaign_store store(opt.out / "campaign.sqlite", spec, opt.shard, opt.shards, opt.keep_other_rows);
-  const std::string host = opt.host.empty() ? this_host() : opt.host;
-
-  campaign_summary sum;
+std::vector<const campaign_sample*> detail::samples_to_run(const campaign_spec& spec, const campaign_store& store,
+                                                           const campaign_options& opt, campaign_summary& sum) {
   std::vector<const campaign_sample*> todo;
   for (const campaign_sample& s : spec.expanded) {
     if (!in_shard(s, opt.shard, opt.shards)) continue;
@@ -164,6 +184,23 @@ campaign_summary run_campaign(const campaign_spec& spec, const campaign_options&
   std::stable_sort(todo.begin(), todo.end(),
                    [](const campaign_sample* a, const campaign_sample* b) { return a->particle_steps > b->particle_steps; });
   if (opt.limit && todo.size() > opt.limit) todo.resize(opt.limit);
+  return todo;
+}
+
+bool in_shard(const campaign_sample& s, int shard, int shards) noexcept {
+  return shards <= 1 || int(s.index % std::size_t(shards)) == shard;
+}
+
+campaign_summary run_campaign(const campaign_spec& spec, const campaign_options& opt) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  std::filesystem::create_directories(opt.out);
+  folder_lock lock(opt.out);
+  detail::campaign_store store(opt.out / "campaign.sqlite", spec, opt.shard, opt.shards, opt.keep_other_rows);
+  const std::string host = opt.host.empty() ? this_host() : opt.host;
+
+  campaign_summary sum;
+  const std::vector<const campaign_sample*> todo = detail::samples_to_run(spec, store, opt, sum);
 
   const unsigned threads = detail::campaign_threads(opt.threads);
   unsigned slots = threads;
@@ -204,42 +241,26 @@ campaign_summary run_campaign(const campaign_spec& spec, const campaign_options&
     est_done = est_done.load() + s.particle_steps;
   };
 
-  // progress: a line every progress_interval seconds
-  std::mutex pm;
-  std::condition_variable pcv;
-  bool over = false;
-  std::thread progress;
-  if (opt.progress) {
+  progress_line progress(opt, [&] {
+    const double el = std::chrono::duration<double>(clock::now() - t0).count();
+    const double rate = psteps_done.load() / el, frac = est_total > 0 ? est_done.load() / est_total : 0;
+    std::fprintf(stderr,
+                 "campaign: %zu/%zu done, %zu running, %zu failed or unstable, %.0f samples/h, %.3g "
+                 "particle-steps/s, elapsed %s, ETA %s\n",
+                 sum.skipped + finished.load(), sum.samples, running.load(), failed.load(),
+                 3600.0 * double(finished.load()) / el, rate, fmt_duration(el).c_str(),
+                 frac > 0 ? fmt_duration(el * (1 - frac) / frac).c_str() : "?");
+  });
+  if (opt.progress)
     std::fprintf(stderr, "campaign: %zu samples (%zu done before), %zu to run, %u at once, store %s\n", sum.samples,
                  sum.skipped, todo.size(), slots, store.file().c_str());
-    progress = std::thread([&] {
-      std::unique_lock<std::mutex> l(pm);
-      while (!pcv.wait_for(l, std::chrono::duration<double>(opt.progress_interval), [&] { return over; })) {
-        const double el = std::chrono::duration<double>(clock::now() - t0).count();
-        const double rate = psteps_done.load() / el, frac = est_total > 0 ? est_done.load() / est_total : 0;
-        std::fprintf(stderr,
-                     "campaign: %zu/%zu done, %zu running, %zu failed or unstable, %.0f samples/h, %.3g "
-                     "particle-steps/s, elapsed %s, ETA %s\n",
-                     sum.skipped + finished.load(), sum.samples, running.load(), failed.load(),
-                     3600.0 * double(finished.load()) / el, rate, fmt_duration(el).c_str(),
-                     frac > 0 ? fmt_duration(el * (1 - frac) / frac).c_str() : "?");
-      }
-    });
-  }
   std::exception_ptr fault;
   try {
     detail::run_slots(spec, opt, threads, slots, take, give);
   } catch (...) {
     fault = std::current_exception();
   }
-  if (progress.joinable()) {
-    {
-      std::lock_guard<std::mutex> l(pm);
-      over = true;
-    }
-    pcv.notify_all();
-    progress.join();
-  }
+  progress.stop();
   if (fault) std::rethrow_exception(fault);
   sum.run = finished.load();
   sum.particle_steps = psteps_done.load();

@@ -2,10 +2,19 @@
 // (sim/campaign/campaign_run.cpp), shared by run_campaign and the MPI workers.
 #pragma once
 #include <functional>
+#include <vector>
 
 #include "mpsquake/sim/campaign.hpp"
 
 namespace mpsquake::detail {
+
+class campaign_store;
+
+/// The samples of `spec` in this run's shard that the store does not hold
+/// finished, the costliest first, at most opt.limit; counts them in `sum`
+/// (samples, skipped).
+std::vector<const campaign_sample*> samples_to_run(const campaign_spec& spec, const campaign_store& store,
+                                                   const campaign_options& opt, campaign_summary& sum);
 
 /// `threads` when set, else all cores.
 unsigned campaign_threads(unsigned threads);

@@ -50,6 +50,49 @@ std::string now_utc() {
   return b;
 }
 
+struct stored_row {
+  std::size_t idx;
+  sample_status st;
+  std::string overrides;
+};
+
+bool finished(sample_status s) {
+  return s == sample_status::done || s == sample_status::unstable || s == sample_status::failed;
+}
+
+// Refuses a store whose finished samples `spec` would not reproduce: another
+// format, other metrics, or a finished sample that is no longer a sample of
+// the campaign (unless keep_other_rows).
+void refuse_changes(const std::filesystem::path& file, const campaign_spec& spec, std::map<std::string, std::string>& meta,
+                    const std::map<std::string, stored_row>& rows, bool keep_other_rows) {
+  std::size_t n_finished = 0;
+  for (const auto& [h, r] : rows) n_finished += finished(r.st);
+  const std::string sig = spec.record_signature();
+  if (meta.count("format") && meta["format"] != std::to_string(store_format))
+    throw std::runtime_error(file.string() + ": a campaign store of format " + meta["format"] + ", expected " +
+                             std::to_string(store_format) + ": use a new --out folder");
+  if (meta.count("record") && meta["record"] != sig && n_finished > 0)
+    throw std::runtime_error(file.string() + ": refused: its " + std::to_string(n_finished) +
+                             " finished samples recorded other metrics than " + spec.file.string() +
+                             " asks for now (stored: " + meta["record"] + "; now: " + sig +
+                             "): run the changed campaign into a new --out folder");
+  // every finished sample must still be a sample of the campaign, with the same scene
+  std::map<std::string, const campaign_sample*> now;
+  for (const auto& s : spec.expanded) now[s.hash] = &s;
+  for (const auto& [h, r] : rows) {
+    if (!finished(r.st) || now.count(h) || keep_other_rows) continue;
+    std::string what = "sample " + std::to_string(r.idx) + " (" + r.overrides + ")";
+    for (const auto& s : spec.expanded)
+      if (s.index == r.idx) {
+        what += " now resolves to another scene (hash " + s.hash + ", was " + h + ")";
+        break;
+      }
+    throw std::runtime_error(file.string() + ": refused: " + what + ", finished in this store, is not a sample of " +
+                             spec.file.string() + " as it is now: the campaign file (or its scene, or a motion "
+                             "file) changed what finished samples ran; run it into a new --out folder");
+  }
+}
+
 }  // namespace
 
 std::string sql_name(const std::string& s) {
@@ -88,42 +131,13 @@ campaign_store::campaign_store(const std::filesystem::path& file, const campaign
       stmt q(db_, "SELECT key, value FROM meta", file_);
       while (sqlite3_step(q.p) == SQLITE_ROW) meta[text_col(q.p, 0)] = text_col(q.p, 1);
     }
-    struct row { std::size_t idx; sample_status st; std::string overrides; };
-    std::map<std::string, row> rows;
+    std::map<std::string, stored_row> rows;
     {
       stmt q(db_, "SELECT hash, idx, status, overrides FROM samples", file_);
       while (sqlite3_step(q.p) == SQLITE_ROW)
         rows[text_col(q.p, 0)] = {std::size_t(sqlite3_column_int64(q.p, 1)), status_of(text_col(q.p, 2)), text_col(q.p, 3)};
     }
-    const auto finished = [](sample_status s) {
-      return s == sample_status::done || s == sample_status::unstable || s == sample_status::failed;
-    };
-    std::size_t n_finished = 0;
-    for (auto& [h, r] : rows) n_finished += finished(r.st);
-    const std::string sig = spec.record_signature();
-    if (meta.count("format") && meta["format"] != std::to_string(store_format))
-      throw std::runtime_error(file.string() + ": a campaign store of format " + meta["format"] + ", expected " +
-                               std::to_string(store_format) + ": use a new --out folder");
-    if (meta.count("record") && meta["record"] != sig && n_finished > 0)
-      throw std::runtime_error(file.string() + ": refused: its " + std::to_string(n_finished) +
-                               " finished samples recorded other metrics than " + spec.file.string() +
-                               " asks for now (stored: " + meta["record"] + "; now: " + sig +
-                               "): run the changed campaign into a new --out folder");
-    // every finished sample must still be a sample of the campaign, with the same scene
-    std::map<std::string, const campaign_sample*> now;
-    for (const auto& s : spec.expanded) now[s.hash] = &s;
-    for (auto& [h, r] : rows) {
-      if (!finished(r.st) || now.count(h) || keep_other_rows) continue;
-      std::string what = "sample " + std::to_string(r.idx) + " (" + r.overrides + ")";
-      for (const auto& s : spec.expanded)
-        if (s.index == r.idx) {
-          what += " now resolves to another scene (hash " + s.hash + ", was " + h + ")";
-          break;
-        }
-      throw std::runtime_error(file.string() + ": refused: " + what + ", finished in this store, is not a sample of " +
-                               spec.file.string() + " as it is now: the campaign file (or its scene, or a motion "
-                               "file) changed what finished samples ran; run it into a new --out folder");
-    }
+    refuse_changes(file, spec, meta, rows, keep_other_rows);
     // parameters and metrics added since (a column each)
     std::set<std::string> have;
     {
@@ -138,7 +152,7 @@ campaign_store::campaign_store(const std::filesystem::path& file, const campaign
     {
       stmt q(db_, "INSERT OR REPLACE INTO meta (key, value) VALUES (?, ?)", file_);
       for (auto [k, v] : std::map<std::string, std::string>{
-               {"format", std::to_string(store_format)}, {"record", sig}, {"campaign_file", spec.file.string()},
+               {"format", std::to_string(store_format)}, {"record", spec.record_signature()}, {"campaign_file", spec.file.string()},
                {"campaign_text", spec.text}, {"scene_file", spec.scene_file.string()},
                {"shard", std::to_string(shard) + "/" + std::to_string(shards)}}) {
         if (k == "shard" && meta.count("shard")) continue;  // set by the first run into this store
