@@ -90,40 +90,7 @@ print(f"ok: ensembles of 3: {len(rows)} points, {n} runs, medians of the members
 PY
 
 # NLopt: recover G and h of a block from a run's receivers.csv
-cat > block.toml <<TOML
-name = "block"
-[lattice]
-D = 2.0
-re_over_D = 2.1
-[geometry]
-domain = [[0, 0], [40, 0], [40, 20], [0, 20]]
-periodic_x = true
-[[materials]]
-name = "soil"
-unit_weight_kN_m3 = 20
-shear_modulus_MPa = 200
-poisson = 0.3
-damping_percent = 2
-[rayleigh]
-f1_Hz = 1
-f2_Hz = 10
-[base]
-kind = "viscous"
-medium = "soil"
-[input.x]
-kind = "ricker"
-amplitude_m_s2 = 1
-fc_Hz = 4
-t0_s = 0.5
-[[receivers]]
-name = "top"
-x = 20
-y = 20
-[run]
-duration_s = 2.0
-[output]
-sample_dt_s = 0.005
-TOML
+cp "$SRC/tests/data/block.toml" block.toml
 "$EXE" run block.toml --out ref --no-plots --quiet --set materials.soil.shear_modulus_MPa=300 \
   --set materials.soil.damping_percent=4 > /dev/null
 cat > fit.toml <<TOML

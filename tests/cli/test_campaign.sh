@@ -187,40 +187,7 @@ for k, (f, a) in enumerate([(3.0, 0.5), (5.0, 1.0)]):
             t = i * 0.005
             out.write(f"{t:.3f} {a * math.sin(2 * math.pi * f * t) * math.exp(-((t - 0.6) / 0.3) ** 2):.6e}\n")
 PY
-cat > block.toml <<TOML
-name = "block"
-[lattice]
-D = 2.0
-re_over_D = 2.1
-[geometry]
-domain = [[0, 0], [40, 0], [40, 20], [0, 20]]
-periodic_x = true
-[[materials]]
-name = "soil"
-unit_weight_kN_m3 = 20
-shear_modulus_MPa = 200
-poisson = 0.3
-damping_percent = 2
-[rayleigh]
-f1_Hz = 1
-f2_Hz = 10
-[base]
-kind = "viscous"
-medium = "soil"
-[input.x]
-kind = "ricker"
-amplitude_m_s2 = 1
-fc_Hz = 4
-t0_s = 0.5
-[[receivers]]
-name = "top"
-x = 20
-y = 20
-[run]
-duration_s = 2.0
-[output]
-sample_dt_s = 0.005
-TOML
+cp "$SRC/tests/data/block.toml" block.toml
 "$EXE" run block.toml --out run1 --no-plots --quiet --set 'input.x={kind = "file", path = "motions/m1.csv"}' \
   --set 'materials.soil.shear_modulus_MPa=300' > /dev/null
 cat > motions.toml <<TOML
