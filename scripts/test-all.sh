@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds and runs the whole test suite:
 #  1. release preset (SIMD kernels dispatched at run time): every CTest label
-#     (unit, verification, long, package);
+#     (unit, verification, long, package, campaign: campaigns and calibration
+#     end to end, run once here: they exercise no SIMD path of their own);
 #  2. no-simd preset (scalar kernels only, the path of a CPU without SIMD):
 #     unit tests;
 #  3. asan-ubsan preset (address and undefined-behaviour sanitizers): the

@@ -43,7 +43,7 @@ endif()
 if(TARGET mpsquake)
   add_test(NAME cli_campaign COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_campaign.sh $<TARGET_FILE:mpsquake>
                              ${PROJECT_SOURCE_DIR})
-  set_tests_properties(cli_campaign PROPERTIES LABELS "unit;campaign" TIMEOUT 900)
+  set_tests_properties(cli_campaign PROPERTIES LABELS "campaign" TIMEOUT 900)
 endif()
 
 # Calibration end to end (tests/cli/test_calibrate.sh, about 30 s): a
@@ -52,5 +52,5 @@ endif()
 if(TARGET mpsquake)
   add_test(NAME cli_calibrate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_calibrate.sh $<TARGET_FILE:mpsquake>
                               ${PROJECT_SOURCE_DIR})
-  set_tests_properties(cli_calibrate PROPERTIES LABELS "unit;campaign" TIMEOUT 900)
+  set_tests_properties(cli_calibrate PROPERTIES LABELS "campaign" TIMEOUT 900)
 endif()
