@@ -9,6 +9,8 @@ pkgs=(g++ cmake make libtbb-dev libeigen3-dev libxsimd-dev libhdf5-dev
 if [[ ${1:-all} != program ]]; then
   pkgs+=(catch2 libbenchmark-dev)  # tests/, bench/
   pkgs+=(calculix-ccx)  # bench/calculix: the CalculiX reference of wave-slope, tests/calculix
+  # the Python module (sim/python), its tests (tests/python) and examples (examples/python)
+  pkgs+=(python3-dev pybind11-dev python3-pytest python3-scipy python3-optuna)
 fi
 missing=()
 for p in "${pkgs[@]}"; do

@@ -57,3 +57,9 @@ foreach(_script IN LISTS MPSQUAKE_PLOT_SCRIPTS)
   add_custom_command(TARGET mpsquake POST_BUILD
                      COMMAND ${CMAKE_COMMAND} -E create_symlink ${_script} ${_scripts_dir}/${_name})
 endforeach()
+
+# the Python module (sim/python; built when /usr/bin/python3's headers and pybind11 are found)
+option(MPSQUAKE_BUILD_PYTHON "Build the Python module mpsquake (needs python3-dev, pybind11-dev)" ON)
+if(MPSQUAKE_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

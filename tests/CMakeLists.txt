@@ -29,7 +29,7 @@ function(mpsquake_add_test)
   set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
 endfunction()
 
-foreach(_sub support kernels verification sim failure cli calculix package)
+foreach(_sub support kernels verification sim failure cli calculix package python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_sub}/CMakeLists.txt)
     add_subdirectory(${_sub})
   endif()

@@ -1,0 +1,26 @@
+"""mpsquake from Python: MPS simulations of elastic solids (earthquake
+response, slope collapse), driven from scripts.
+
+    import mpsquake
+    sim = mpsquake.Simulation("cases/column-1d.toml", threads=1,
+                              overrides={"lattice.D": 4, "run.duration_s": 1.0})
+    while sim.step(1000):
+        ux = sim.ux            # a read-only view, valid until the next step
+    rec = sim.receivers()      # t [S], acc/vel/disp [S, R, 2] (copies)
+
+The compiled part is mpsquake._core (sim/python/module.cpp); this package
+re-exports it and is where pure-Python helpers go (a campaign driver later).
+Documentation: docs/python.md.
+"""
+from ._core import (  # noqa: F401
+    SceneError,
+    Scene,
+    Simulation,
+    load_scene,
+    scene_from_dict,
+    scene_to_toml,
+    __version__,
+)
+
+__all__ = ["SceneError", "Scene", "Simulation", "load_scene", "scene_from_dict",
+           "scene_to_toml", "__version__"]
