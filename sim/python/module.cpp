@@ -501,6 +501,10 @@ PYBIND11_MODULE(_core, m) {
         for (const auto& r : s.receivers) n.push_back(r.name);
         return n;
       }, "Receiver names, in the file's order.")
+      .def_property_readonly("stage_end_s", [](const scene& s) { return s.collapse.stage_end_s; },
+                             "The report stages' end times (s) of a stepped-sine table motion ([] otherwise).")
+      .def_property_readonly("stage_amplitude", [](const scene& s) { return s.collapse.stage_amplitude; },
+                             "The report stages' amplitudes (m/s2).")
       .def("__repr__", &scene_repr);
 
   m.def("load_scene", &scene_from_file, py::arg("file"), py::arg("overrides") = py::none(),
