@@ -15,3 +15,10 @@ if(TARGET mpsquake_python)
     set_tests_properties(python_install PROPERTIES LABELS "python" TIMEOUT 120)
   endif()
 endif()
+if(TARGET mpsquake_python)
+  # the examples of examples/python run clean (small sizes, D = 2.5 m: about 10 s together)
+  add_test(NAME python_examples
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_examples.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/examples)
+  set_tests_properties(python_examples PROPERTIES LABELS "python" TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+endif()
