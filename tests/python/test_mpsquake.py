@@ -158,6 +158,23 @@ def test_receivers():
     assert r["at"].shape == (R, 2)
 
 
+@pytest.mark.skipif(not os.environ.get("MPSQUAKE_PROGRAM"), reason="MPSQUAKE_PROGRAM (the program) not given")
+def test_the_records_are_bitwise_the_programs(tmp_path):
+    h5py = pytest.importorskip("h5py")
+    o = {"lattice.D": 2.5, "run.duration_s": 10.0, "output.snapshot_dt_s": 0}  # failure, contacts, the static stage
+    cmd = [os.environ["MPSQUAKE_PROGRAM"], "run", str(CENTRIFUGE), "--out", str(tmp_path / "cli"), "--quiet", "--no-plots"]
+    for k, v in o.items():
+        cmd += ["--set", f"{k}={v}"]
+    subprocess.run(cmd, check=True, capture_output=True)
+    s = mpsquake.Simulation(CENTRIFUGE, threads=2, overrides=o)
+    s.run()
+    r = s.receivers()
+    with h5py.File(tmp_path / "cli" / "result.h5") as f:
+        for mine, theirs in (("t", "t"), ("acc", "acceleration"), ("vel", "velocity"), ("disp", "displacement")):
+            assert np.array_equal(r[mine], f["receivers/" + theirs][()]), mine
+    assert r["acc"].shape == (1001, 4, 2)
+
+
 def test_save_restore_continues_bitwise(tmp_path):
     a = small()
     a.run_until(0.1)
@@ -229,3 +246,20 @@ def test_stage_report_of_a_collapse_scene():
     assert st[0]["stage"] == 1 and st[0]["amplitude"] == 1 and st[0]["t_end"] == 7
     assert set(st[0]) >= {"slope_top_ux", "broken", "contacts", "collapsed"}
     assert s.result()["static_time"] > 0
+
+
+def test_ctrl_c_in_the_static_stage_stops_the_run():
+    # at D = 0.5 m (5,300 particles) the static stage under gravity takes
+    # about 3 s of wall time on the 2-core VM: the signal comes at 0.3 s
+    s = mpsquake.Simulation(CENTRIFUGE, threads=1, overrides={"output.snapshot_dt_s": 0})
+    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    t0 = time.monotonic()
+    with pytest.raises(KeyboardInterrupt, match="static stage"):
+        s.step(1)
+    timer.join()
+    assert time.monotonic() - t0 < 2.0
+    assert s.over and not s.completed and s.steps == 0
+    assert 0 < s.result()["static_time"] < 1.28
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # ours is removed
+    assert not s.step(1)
