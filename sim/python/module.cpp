@@ -637,7 +637,11 @@ PYBIND11_MODULE(_core, m) {
   for (const char* name : {"ux", "uy", "theta", "vx", "vy", "x0", "y0", "id", "material"}) {
     const std::string key = name;
     docs.push_back("The particles' " + key + " (a read-only view; see particles()).");
-    cls.def_property_readonly(name, [key](py::object self) { return particle_dict(self)[key.c_str()]; },
+    // a py::object, not the dict's item accessor: that would outlive the dict
+    cls.def_property_readonly(name, [key](py::object self) -> py::object {
+      const py::dict d = particle_dict(self);
+      return d[key.c_str()];
+    },
                               docs.back().c_str());
   }
 }

@@ -9,6 +9,7 @@ import math
 import os
 import signal
 import subprocess
+import sys
 import threading
 import time
 import tomllib
@@ -125,6 +126,24 @@ def test_views_are_read_only_and_without_copies():
     assert np.shares_memory(s.ux, p["ux"])  # the same memory, updated in place
     assert not np.array_equal(before, p["ux"])
     assert np.array_equal(s.ux, p["ux"])
+
+
+def test_the_arrays_one_by_one_hold_no_dangling_reference():
+    # each property is a new view of the same memory, and taking many leaks
+    # or drops no reference (a dangling dict item once gave a 'str' back)
+    s = small()
+    s.step(2)
+    n = s.ux.size
+    for name in ("ux", "uy", "theta", "vx", "vy", "x0", "y0", "id", "material"):
+        dt = s.particles()[name].dtype
+        before = sys.getrefcount(dt)
+        for _ in range(300):
+            a = getattr(s, name)
+            assert isinstance(a, np.ndarray) and a.shape == (n,) and a.dtype == dt
+            assert np.shares_memory(a, s.particles()[name])
+        del a
+        gc.collect()
+        assert sys.getrefcount(dt) == before, name
 
 
 def test_float_precision_gives_float32_views():
