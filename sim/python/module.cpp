@@ -484,7 +484,7 @@ PYBIND11_MODULE(_core, m) {
   py::class_<scene>(m, "Scene",
                     "A validated scene (load_scene / scene_from_dict). Read-only: change a scene "
                     "by reading it again with overrides.")
-      .def_property_readonly("name", [](const scene& s) { return s.name; })
+      .def_property_readonly("name", [](const scene& s) { return s.name; }, "The scene's name.")
       .def_property_readonly("path", [](const scene& s) { return s.path.string(); },
                              "The file read ('' for a dict or text).")
       .def_property_readonly("text", [](const scene& s) { return s.text; }, "The TOML text read.")
@@ -596,7 +596,8 @@ PYBIND11_MODULE(_core, m) {
                              "Steps of the run's loop taken (the static stage's not counted).")
       .def_property_readonly("total_steps", [](py_simulation& w) { return w.sim->total_steps(); },
                              "Steps of the whole run.")
-      .def_property_readonly("duration", [](py_simulation& w) { return w.sim->duration(); })
+      .def_property_readonly("duration", [](py_simulation& w) { return w.sim->duration(); },
+                             "The scene's duration (s).")
       .def_property_readonly("over", [](py_simulation& w) { return w.sim->over(); },
                              "True once finished, stopped or unstable.")
       .def_property_readonly("completed", [](py_simulation& w) { return w.sim->completed(); },
@@ -605,7 +606,8 @@ PYBIND11_MODULE(_core, m) {
                              "The instability message, '' if none.")
       .def_property_readonly("scene", [](py_simulation& w) { return w.sim->scene_spec(); },
                              "A copy of the simulation's scene.")
-      .def_property_readonly("precision", [](py_simulation& w) { return w.sim->scene_spec().precision; })
+      .def_property_readonly("precision", [](py_simulation& w) { return w.sim->scene_spec().precision; },
+                             "'double' or 'float': the dtype of ux, uy, theta, vx, vy.")
       .def("particles", &particle_dict,
            "particles() -> dict[str, numpy.ndarray]\n\n"
            "The particle state in storage order: ux, uy, theta, vx, vy (float64, or float32 for "

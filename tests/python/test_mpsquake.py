@@ -282,3 +282,20 @@ def test_ctrl_c_in_the_static_stage_stops_the_run():
     assert 0 < s.result()["static_time"] < 1.28
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # ours is removed
     assert not s.step(1)
+
+
+def test_the_stub_and_the_docstrings_cover_the_module():
+    import ast
+    stub = Path(mpsquake.__file__).with_name("__init__.pyi")
+    tree = ast.parse(stub.read_text())
+    names = {n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
+    assert names == set(mpsquake.__all__) - {"__version__"}
+    assert issubclass(mpsquake.SceneError, ValueError) and mpsquake.SceneError.__doc__
+    for cls in (n for n in tree.body if isinstance(n, ast.ClassDef) and n.name != "SceneError"):
+        stubbed = {f.name for f in cls.body if isinstance(f, ast.FunctionDef)} - {"__init__"}
+        public = {k for k in dir(getattr(mpsquake, cls.name)) if not k.startswith("_")}
+        assert stubbed == public, cls.name
+        for k in public:
+            assert getattr(getattr(mpsquake, cls.name), k).__doc__, f"{cls.name}.{k}"
+    for f in ("load_scene", "scene_from_dict", "scene_to_toml"):
+        assert getattr(mpsquake, f).__doc__
