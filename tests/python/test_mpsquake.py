@@ -226,6 +226,29 @@ def test_two_simulations_in_two_threads_give_the_bits_of_each_alone():
     assert alone[0] != alone[1]
 
 
+def test_the_gil_is_released_while_stepping():
+    # With a huge switch interval the GIL is never taken from the thread that
+    # holds it: while the main thread spins in Python (holding it), the other
+    # thread's simulation advances only if its steps run without the GIL.
+    s = mpsquake.Simulation(COLUMN, threads=1, overrides={"lattice.D": 2, "run.duration_s": 3})
+    old = sys.getswitchinterval()
+    t = threading.Thread(target=s.run)
+    try:
+        t.start()
+        time.sleep(0.1)  # wakes up holding the GIL, taken at a chunk's start
+        sys.setswitchinterval(1000.0)
+        before = s.steps
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < 0.3:  # pure Python: never releases the GIL
+            pass
+        advanced = s.steps - before
+    finally:
+        sys.setswitchinterval(old)
+        s.request_stop()
+        t.join()
+    assert advanced > 0
+
+
 def test_one_simulation_is_stepped_by_one_thread_at_a_time():
     s = mpsquake.Simulation(COLUMN, threads=1, overrides={"lattice.D": 2, "run.duration_s": 3})
     t = threading.Thread(target=s.run)

@@ -1,0 +1,119 @@
+"""The cost of the Python boundary and the speed-up of simulations in Python
+threads (issue 18). Run from the repository's root:
+    PYTHONPATH=build/release/python /usr/bin/python3 \
+        bench/results/epyc-2c-avx512/2026-12-22-python/measure.py [--quick]
+1. Per step: N calls sim.step(1) from a Python loop against one call
+   sim.step(N) (the C++ loop, its GIL released in ~50 ms chunks), and the C++
+   program step_loop.cpp (simulation::step(1) N times) when built by
+   build_step_loop.sh.
+2. Threads: two simulations (threads=1 each) one after the other against
+   both at once in two Python threads; their bits compared.
+"""
+import os
+import statistics
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+
+import mpsquake
+
+CASES = Path("cases")
+HERE = Path(__file__).resolve().parent
+quick = "--quick" in sys.argv
+SCENES = [  # name, file, overrides, steps timed
+    ("small elastic", "column-1d.toml", {"lattice.D": 4}, 10000),
+    ("small failure", "centrifuge-collapse.toml", {"lattice.D": 2.5, "output.snapshot_dt_s": 0}, 20000),
+    ("large elastic", "wave-slope.toml", {"lattice.D": 1.6}, 100),
+]
+
+
+def timed(f):
+    t0 = time.perf_counter()
+    f()
+    return time.perf_counter() - t0
+
+
+def per_step(file, overrides, n):
+    rows = []
+    for rep in range(5):
+        a = mpsquake.Simulation(CASES / file, threads=1, overrides=overrides)
+        b = mpsquake.Simulation(CASES / file, threads=1, overrides=overrides)
+        a.step(1), b.step(1)  # the static stage and the first step out of the way
+
+        def loop():
+            for _ in range(n):
+                a.step(1)
+
+        t_loop = timed(loop)
+        t_one = timed(lambda: b.step(n))
+        assert a.steps == b.steps == n + 1
+        assert a.ux.tobytes() == b.ux.tobytes()
+        rows.append((t_loop / n, t_one / n))
+    return a.ux.size, min(r[0] for r in rows), min(r[1] for r in rows)
+
+
+def cpp_per_step(file, overrides, n):
+    """The minimum over 3 repetitions of the C++ loop (step_loop.cpp)."""
+    exe = Path("build/release/bench/step_loop_python")
+    if not exe.exists():
+        return None
+    sets = [f"{k}={v}" for k, v in overrides.items()]
+    out = subprocess.run([str(exe), str(CASES / file), str(n), *sets], capture_output=True, text=True, check=True)
+    return min(float(x) for x in out.stdout.split())
+
+
+def bits(s):
+    return b"".join(s.particles()[k].tobytes() for k in ("ux", "uy", "vx", "vy", "theta"))
+
+
+def threads_figure():
+    """Wall and CPU time (of the whole process) of two runs one after the
+    other and at once in two Python threads; CPU / wall of the threaded
+    phase is the concurrency reached (2: both ran all the time; 1: the GIL
+    or the machine's load serialised them)."""
+    o = [{"lattice.D": 2, "run.duration_s": 3.0}, {"lattice.D": 2, "run.duration_s": 3.0,
+                                                   "materials[0].damping_percent": 5}]
+    rows = []
+    for rep in range(1 if quick else 3):
+        sims = [mpsquake.Simulation(CASES / "column-1d.toml", threads=1, overrides=x) for x in o]
+        c0, t0 = time.process_time(), time.perf_counter()
+        for s in sims:
+            s.run()
+        t_seq, c_seq = time.perf_counter() - t0, time.process_time() - c0
+        ref = [bits(s) for s in sims]
+        sims = [mpsquake.Simulation(CASES / "column-1d.toml", threads=1, overrides=x) for x in o]
+        th = [threading.Thread(target=s.run) for s in sims]
+        c0, t0 = time.process_time(), time.perf_counter()
+        for t in th:
+            t.start()
+        for t in th:
+            t.join()
+        t_par, c_par = time.perf_counter() - t0, time.process_time() - c0
+        assert [bits(s) for s in sims] == ref, "threads changed the bits"
+        rows.append((t_seq, t_par, c_seq, c_par, os.getloadavg()[0]))
+    return sims[0].ux.size, sims[0].steps, rows
+
+
+if __name__ == "__main__":
+    print(f"mpsquake {mpsquake.__version__}, numpy {np.__version__}, {os.cpu_count()} cores, "
+          f"load average before {os.getloadavg()[0]:.2f}; minimum over 5 (Python) and 3 (C++) repetitions")
+    print("| scene | particles | step(1) from a Python loop (us/step) | one step(N) (us/step) | C++ loop of simulation::step(1) (us/step) | Python overhead per call (us) |")
+    print("|---|---|---|---|---|---|")
+    for name, f, o, n in SCENES:
+        if quick:
+            n = max(10, n // 20)
+        np_, loop, one = per_step(f, o, n)
+        cpp = cpp_per_step(f, o, n)
+        cpp_s = f"{cpp * 1e6:.2f}" if cpp else "(not built)"
+        print(f"| {name}: {f} {o} | {np_} | {loop * 1e6:.2f} | {one * 1e6:.2f} | {cpp_s} | {(loop - (cpp or one)) * 1e6:.2f} |")
+    n, steps, rows = threads_figure()
+    print(f"\ntwo simulations of column-1d at D = 2 m ({n} particles, {steps} steps each), threads=1 each:")
+    print("| one after the other (s) | two Python threads (s) | speed-up | CPU s sequential | CPU s threaded | concurrency (CPU / wall, threaded) | load average |")
+    print("|---|---|---|---|---|---|---|")
+    for ts, tp, cs, cp, la in rows:
+        print(f"| {ts:.3f} | {tp:.3f} | {ts / tp:.2f} | {cs:.2f} | {cp:.2f} | {cp / tp:.2f} | {la:.2f} |")
+    print(f"median speed-up {statistics.median(r[0] / r[1] for r in rows):.2f}; bits equal to each alone")
