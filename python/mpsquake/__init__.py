@@ -22,5 +22,9 @@ from ._core import (  # noqa: F401
     __version__,
 )
 
+for _c in (SceneError, Scene, Simulation):  # shown as mpsquake.X, not mpsquake._core.X
+    _c.__module__ = "mpsquake"
+del _c
+
 __all__ = ["SceneError", "Scene", "Simulation", "load_scene", "scene_from_dict",
            "scene_to_toml", "__version__"]

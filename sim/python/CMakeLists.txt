@@ -21,12 +21,17 @@ mpsquake_target_defaults(mpsquake_python)
 target_link_libraries(mpsquake_python PRIVATE mpsquake_sim)
 target_compile_definitions(mpsquake_python PRIVATE MPSQUAKE_VERSION="${PROJECT_VERSION}")
 set_target_properties(mpsquake_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${_pkg})
-# the package's Python files beside the module in the build tree (copied at build time)
+# the package's Python files beside the module in the build tree (copied
+# whenever they change: building mpsquake_python brings them)
 set(MPSQUAKE_PYTHON_FILES __init__.py __init__.pyi py.typed)
+set(_copies)
 foreach(_f IN LISTS MPSQUAKE_PYTHON_FILES)
-  add_custom_command(TARGET mpsquake_python POST_BUILD COMMAND ${CMAKE_COMMAND} -E copy_if_different
-                     ${PROJECT_SOURCE_DIR}/python/mpsquake/${_f} ${_pkg}/${_f})
+  add_custom_command(OUTPUT ${_pkg}/${_f} DEPENDS ${PROJECT_SOURCE_DIR}/python/mpsquake/${_f}
+                     COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/python/mpsquake/${_f} ${_pkg}/${_f})
+  list(APPEND _copies ${_pkg}/${_f})
 endforeach()
+add_custom_target(mpsquake_python_files ALL DEPENDS ${_copies})
+add_dependencies(mpsquake_python mpsquake_python_files)
 
 # Installed into lib/python3.X/dist-packages (Debian's Python) or site-packages
 # (others), relative to the prefix so the installed tree can be moved.

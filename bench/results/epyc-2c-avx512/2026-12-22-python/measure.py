@@ -56,6 +56,19 @@ def per_step(file, overrides, n):
     return a.ux.size, min(r[0] for r in rows), min(r[1] for r in rows)
 
 
+def empty_call():
+    """The boundary alone: sim.step(0) on a finished run (the call
+    dispatched, the argument converted, the busy flag taken; no step, no
+    GIL release)."""
+    s = mpsquake.Simulation(CASES / "column-1d.toml", threads=1, overrides={"lattice.D": 4, "run.duration_s": 0.1})
+    s.run()
+    n = 200000
+    best0 = float("inf")
+    for rep in range(5):
+        best0 = min(best0, timed(lambda: [s.step(0) for _ in range(n)]) / n)
+    return best0
+
+
 def cpp_per_step(file, overrides, n):
     """The minimum over 3 repetitions of the C++ loop (step_loop.cpp)."""
     exe = Path("build/release/bench/step_loop_python")
@@ -110,6 +123,7 @@ if __name__ == "__main__":
         cpp = cpp_per_step(f, o, n)
         cpp_s = f"{cpp * 1e6:.2f}" if cpp else "(not built)"
         print(f"| {name}: {f} {o} | {np_} | {loop * 1e6:.2f} | {one * 1e6:.2f} | {cpp_s} | {(loop - (cpp or one)) * 1e6:.2f} |")
+    print(f"\nan empty call (sim.step(0) on a finished run, a Python list comprehension): {empty_call() * 1e6:.3f} us")
     n, steps, rows = threads_figure()
     print(f"\ntwo simulations of column-1d at D = 2 m ({n} particles, {steps} steps each), threads=1 each:")
     print("| one after the other (s) | two Python threads (s) | speed-up | CPU s sequential | CPU s threaded | concurrency (CPU / wall, threaded) | load average |")
