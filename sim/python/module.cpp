@@ -348,7 +348,7 @@ py::array copy_array(const std::vector<T>& v, std::vector<py::ssize_t> shape) {
   return a;
 }
 
-py::dict particle_dict(py::object self) {
+py::dict particle_views(py::object self) {
   auto& w = self.cast<py_simulation&>();
   busy_guard g(w);
   const particle_state_view v = w.sim->particles();
@@ -371,6 +371,16 @@ py::dict particle_dict(py::object self) {
     d["vy"] = view(v.vy, v.n, self);
   }
   return d;
+}
+
+/// The views, or owned copies of them (np.array).
+py::dict particle_dict(py::object self, bool copy) {
+  py::dict d = particle_views(self);
+  if (!copy) return d;
+  py::dict c;
+  auto np_array = py::module_::import("numpy").attr("array");
+  for (auto [k, a] : d) c[k] = np_array(a);
+  return c;
 }
 
 py::dict receiver_dict(py_simulation& w) {
@@ -608,12 +618,15 @@ PYBIND11_MODULE(_core, m) {
                              "A copy of the simulation's scene.")
       .def_property_readonly("precision", [](py_simulation& w) { return w.sim->scene_spec().precision; },
                              "'double' or 'float': the dtype of ux, uy, theta, vx, vy.")
-      .def("particles", &particle_dict,
-           "particles() -> dict[str, numpy.ndarray]\n\n"
+      .def("particles", &particle_dict, py::arg("copy") = false,
+           "particles(copy=False) -> dict[str, numpy.ndarray]\n\n"
            "The particle state in storage order: ux, uy, theta, vx, vy (float64, or float32 for "
            "precision = 'float'), x0, y0 (float64), id, material (int32). Read-only views without "
-           "copying, valid until the next step (a scene with failure may re-sort the particles: "
-           "`id` gives each one's identity); each array's base keeps the simulation alive.")
+           "copying, VALID UNTIL THE NEXT STEP only: the state is double-buffered (after a step "
+           "the old views show another state) and a scene with failure re-sorts its particles "
+           "(`id` gives each one's identity) into new arrays, freeing the old ones. Each array's "
+           "base keeps the simulation alive. copy=True: owned, writeable copies, kept as long "
+           "as wanted.")
       .def("receivers", &receiver_dict,
            "receivers() -> dict\n\n"
            "The receiver records so far, copied (the records grow, and reallocate, as the run "
@@ -641,7 +654,7 @@ PYBIND11_MODULE(_core, m) {
     docs.push_back("The particles' " + key + " (a read-only view; see particles()).");
     // a py::object, not the dict's item accessor: that would outlive the dict
     cls.def_property_readonly(name, [key](py::object self) -> py::object {
-      const py::dict d = particle_dict(self);
+      const py::dict d = particle_views(self);
       return d[key.c_str()];
     },
                               docs.back().c_str());

@@ -121,11 +121,15 @@ def test_views_are_read_only_and_without_copies():
     assert np.shares_memory(s.ux, p["ux"])
     with pytest.raises(ValueError):
         p["ux"][0] = 1.0
-    before = p["ux"].copy()
-    s.step(20)
-    assert np.shares_memory(s.ux, p["ux"])  # the same memory, updated in place
-    assert not np.array_equal(before, p["ux"])
-    assert np.array_equal(s.ux, p["ux"])
+    # copies on request: owned, writeable, the same values
+    c = s.particles(copy=True)
+    for k, a in c.items():
+        assert a.flags.owndata and a.flags.writeable and np.array_equal(a, p[k]), k
+        assert not np.shares_memory(a, p[k])
+    # after a step the state is read again (the old views may point at the
+    # other state buffer: the state is double-buffered)
+    s.step(1)
+    assert not np.array_equal(c["ux"], s.ux)
 
 
 def test_the_arrays_one_by_one_hold_no_dangling_reference():
