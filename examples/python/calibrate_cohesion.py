@@ -11,19 +11,28 @@ more than `collapse.threshold_m` (1 m) relative to the table. The collapse
 stage grows with the cohesion c, so the cohesion at which the slope just
 survives stage `--stage` is the root of
 
-    f(log10 c) = log10(max(u(c), 1 mm) / threshold)
+    f(log10 c) = log10(max(u(c), 1 mm) / threshold) + (stage - k)
 
 where u(c) is the slope top's permanent displacement at the end of that
-stage (at the collapse stage's end if it collapsed earlier: the run is then
-stopped there, f > 0 either way). f jumps where the slope gives way; brentq
+stage, k = stage, or at the end of an earlier collapse stage k (the run is
+then stopped there; f > 1 + ... grows the earlier the collapse). f jumps where the slope gives way; brentq
 brackets the jump to --xtol in log10 c. Each evaluation is one Simulation,
 stepped stage by stage (run_until each stage's end).
+
+A caveat, measured: at the default D = 2 m the collapse stage is not
+monotone in c. Sixteen cohesions from 100 to 800 kPa (geometric) gave the
+collapse stages 2 4 3 4 4 5 5 - 5 - 7 - - 6 - - (-: none by 49 s): with 430
+particles the collapse hangs on which few bonds break first. brentq then
+finds one transition from "collapsed by stage 6" to "not", not the only
+one (the default run: 366.7 kPa collapses in stage 6, 374.7 kPa does not).
+Read the answer as a scale of c at this D, and check it at a finer D.
 
 Default size: D = 2 m (430 particles), 6 to 10 runs of at most 42 s of
 simulated time: about 10 s of wall time on 2 cores (measured 2026-12-22 on
 the 2-core EPYC VM; docs/python.md). At the case's D = 0.5 m the answer is
 different (the micro strength depends on D) and each run takes ~10 minutes.
-Writes cohesion.png (matplotlib, Agg): the slope top's displacement at each
+With --method optuna, optuna's TPE sampler minimises f^2 instead (16
+trials by default: about 25 s). Writes cohesion.png (matplotlib, Agg): the slope top's displacement at each
 stage end for every cohesion tried, and f against c.
 """
 import argparse
@@ -51,6 +60,9 @@ def main():
     ap.add_argument("--c-min", type=float, default=20.0, help="kPa, lower end of the bracket")
     ap.add_argument("--c-max", type=float, default=2000.0, help="kPa, upper end of the bracket")
     ap.add_argument("--xtol", type=float, default=0.01, help="tolerance in log10 c (0.01: 2.3 %%)")
+    ap.add_argument("--method", choices=("brentq", "optuna"), default="brentq",
+                    help="scipy's brentq (default) or optuna's TPE sampler on f(log10 c)^2")
+    ap.add_argument("--trials", type=int, default=16, help="optuna trials (default 16)")
     ap.add_argument("--threads", type=int, default=0, help="threads of each simulation (0: all cores)")
     ap.add_argument("--out", default="cohesion.png", help="the plot (default %(default)s)")
     a = ap.parse_args()
@@ -86,7 +98,10 @@ def main():
           f"(threshold {threshold} m); brentq on log10 c in [{a.c_min}, {a.c_max}] kPa", flush=True)
 
     def f(logc):
-        return math.log10(max(displacement(10.0 ** logc), 1e-3) / threshold)
+        c = 10.0 ** logc
+        u = displacement(c)
+        stage = tried[c][0][-1]  # the last stage run: the collapse stage if it came earlier
+        return math.log10(max(u, 1e-3) / threshold) + (a.stage - stage)
 
     t0 = time.perf_counter()
     lo, hi = math.log10(a.c_min), math.log10(a.c_max)
@@ -95,13 +110,23 @@ def main():
         print(f"no sign change of f in the bracket (f = {flo:+.2f} at c_min, {fhi:+.2f} at c_max): "
               f"widen --c-min/--c-max", file=sys.stderr)
         return 1
-    root, r = brentq(f, lo, hi, xtol=a.xtol, full_output=True)
+    if a.method == "brentq":
+        root = brentq(f, lo, hi, xtol=a.xtol)
+    else:
+        import optuna
+        optuna.logging.set_verbosity(optuna.logging.WARNING)
+        study = optuna.create_study(sampler=optuna.samplers.TPESampler(seed=1))
+        study.enqueue_trial({"log10_c": lo})
+        study.enqueue_trial({"log10_c": hi})
+        study.optimize(lambda tr: f(tr.suggest_float("log10_c", lo, hi)) ** 2, n_trials=a.trials)
+        root = study.best_params["log10_c"]
     c_star = 10.0 ** root
     wall = time.perf_counter() - t0
     # the nearest cohesions tried on either side of the root
     below = [c for c, v in tried.items() if v[2] and v[2] <= a.stage]
     above = [c for c, v in tried.items() if not v[2] or v[2] > a.stage]
-    print(f"c = {c_star:.1f} kPa (brentq, xtol {a.xtol} in log10 c): collapse by stage {a.stage} "
+    how = f"brentq, xtol {a.xtol} in log10 c" if a.method == "brentq" else f"optuna TPE, {a.trials} trials"
+    print(f"c = {c_star:.1f} kPa ({how}): collapse by stage {a.stage} "
           f"at {max(below):.1f} kPa, none by it at {min(above):.1f} kPa; {len(tried)} runs in {wall:.0f} s")
 
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
@@ -116,14 +141,14 @@ def main():
     ax1.set_xlabel("stage (amplitude = 100 x stage gal)")
     ax1.set_ylabel("|slope-top displacement| at the stage end (m)")
     ax1.legend(fontsize=7, ncol=2)
-    ax2.plot(cs, [math.log10(max(tried[c][1][-1], 1e-3) / threshold) for c in cs], "o")
+    ax2.plot(cs, [f(math.log10(c)) for c in cs], "o")
     ax2.axvline(c_star, color="r", lw=1, label=f"c = {c_star:.1f} kPa")
     ax2.axhline(0, color="k", lw=0.5)
     ax2.set_xscale("log")
     ax2.set_xlabel("cohesion c (kPa)")
-    ax2.set_ylabel(f"f = log10(u at stage {a.stage} end / threshold)")
+    ax2.set_ylabel(f"f = log10(u / threshold) + ({a.stage} - stage)")
     ax2.legend()
-    fig.suptitle(f"{base.name}, D = {a.D} m: cohesion for a collapse in stage {a.stage} (scipy brentq)")
+    fig.suptitle(f"{base.name}, D = {a.D} m: cohesion for a collapse in stage {a.stage} ({a.method})")
     fig.tight_layout()
     fig.savefig(a.out, dpi=110)
     print(f"wrote {a.out}")
