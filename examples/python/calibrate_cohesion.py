@@ -8,16 +8,18 @@ collapses in the 600 gal stage (stage 6), with scipy.optimize.brentq.
 cases/centrifuge-collapse.toml shakes a 25 m slope in stages of 100..700 gal;
 the collapse stage is the first whose end finds the slope top displaced by
 more than `collapse.threshold_m` (1 m) relative to the table. The collapse
-stage grows with the cohesion c, so the cohesion at which the slope just
-survives stage `--stage` is the root of
+stage grows with the cohesion c (see the caveat below), so the cohesion at
+which the slope just survives stage `--stage` is the root of
 
-    f(log10 c) = log10(max(u(c), 1 mm) / threshold) + (stage - k)
+    f(log10 c) = log10(max(u, 1 mm) / threshold) + (stage - k)
 
-where u(c) is the slope top's permanent displacement at the end of that
-stage, k = stage, or at the end of an earlier collapse stage k (the run is
-then stopped there; f > 1 + ... grows the earlier the collapse). f jumps where the slope gives way; brentq
-brackets the jump to --xtol in log10 c. Each evaluation is one Simulation,
-stepped stage by stage (run_until each stage's end).
+where u is the slope top's permanent displacement at the end of stage k:
+k = --stage, or an earlier stage in which the slope collapsed (the run is
+then stopped there, and f > 0 grows by one per stage earlier). f jumps
+where the slope gives way; brentq brackets the jump to --xtol in log10 c.
+With --method optuna, optuna's TPE sampler minimises f^2 instead. Each
+evaluation is one Simulation, stepped stage by stage (run_until each
+stage's end).
 
 A caveat, measured: at the default D = 2 m the collapse stage is not
 monotone in c. Sixteen cohesions from 100 to 800 kPa (geometric) gave the
@@ -25,15 +27,18 @@ collapse stages 2 4 3 4 4 5 5 - 5 - 7 - - 6 - - (-: none by 49 s): with 430
 particles the collapse hangs on which few bonds break first. brentq then
 finds one transition from "collapsed by stage 6" to "not", not the only
 one (the default run: 366.7 kPa collapses in stage 6, 374.7 kPa does not).
-Read the answer as a scale of c at this D, and check it at a finer D.
+At D = 1 m (1,518 particles) six cohesions 50, 100, 200, 300, 400, 600 kPa
+gave 3 3 4 4 6 - : monotone, and 400 kPa in stage 6 as the case's notes say.
+Read the default's answer as a scale of c, and calibrate at --D 1 (8 to 10
+runs of 40 to 80 s each on the loaded 2-core VM: 6 to 12 minutes).
 
 Default size: D = 2 m (430 particles), 6 to 10 runs of at most 42 s of
-simulated time: about 10 s of wall time on 2 cores (measured 2026-12-22 on
-the 2-core EPYC VM; docs/python.md). At the case's D = 0.5 m the answer is
-different (the micro strength depends on D) and each run takes ~10 minutes.
-With --method optuna, optuna's TPE sampler minimises f^2 instead (16
-trials by default: about 25 s). Writes cohesion.png (matplotlib, Agg): the slope top's displacement at each
-stage end for every cohesion tried, and f against c.
+simulated time: about 12 s of wall time (optuna, 16 trials: 24 s), measured
+2026-12-22 on the 2-core EPYC VM (docs/python.md). At the case's D = 0.5 m
+the answer is different again (the micro strength depends on D) and each
+run takes ~10 minutes. Writes cohesion.png (matplotlib, Agg): the slope
+top's displacement at each stage end for every cohesion tried, and f
+against c.
 """
 import argparse
 import math
