@@ -56,6 +56,27 @@ def per_step(file, overrides, n):
     return a.ux.size, min(r[0] for r in rows), min(r[1] for r in rows)
 
 
+def paired(file, overrides, block=500, rounds=60):
+    """Python's cost per step(1) call, paired in time: blocks of `block`
+    step(1) calls from a Python loop and one step(block) call, alternated
+    (each a few ms, so both see the same load); the median and quartiles of
+    the difference per step (us)."""
+    a = mpsquake.Simulation(CASES / file, threads=1, overrides=overrides)
+    b = mpsquake.Simulation(CASES / file, threads=1, overrides=overrides)
+    a.step(1), b.step(1)
+    d = []
+    for _ in range(rounds):
+        def loop():
+            for _ in range(block):
+                a.step(1)
+        t1 = timed(loop)
+        t2 = timed(lambda: b.step(block))
+        d.append((t1 - t2) / block * 1e6)
+    assert a.steps == b.steps and a.ux.tobytes() == b.ux.tobytes()
+    q = statistics.quantiles(d, n=4)
+    return q[1], q[0], q[2], (t2 / block) * 1e6
+
+
 def empty_call():
     """The boundary alone: sim.step(0) on a finished run (the call
     dispatched, the argument converted, the busy flag taken; no step, no
@@ -123,6 +144,14 @@ if __name__ == "__main__":
         cpp = cpp_per_step(f, o, n)
         cpp_s = f"{cpp * 1e6:.2f}" if cpp else "(not built)"
         print(f"| {name}: {f} {o} | {np_} | {loop * 1e6:.2f} | {one * 1e6:.2f} | {cpp_s} | {(loop - (cpp or one)) * 1e6:.2f} |")
+    print("\npaired blocks (500 step(1) calls against one step(500), alternated 60 times): "
+          "Python's cost per call, median [quartiles] in us")
+    for name, f, o in (("column D = 4 m", "column-1d.toml", {"lattice.D": 4, "run.duration_s": 300.0}),
+                       ("centrifuge D = 2.5 m", "centrifuge-collapse.toml",
+                        {"lattice.D": 2.5, "output.snapshot_dt_s": 0})):
+        med, q1, q3, step = paired(f, o, rounds=10 if quick else 60)
+        print(f"  {name}: {med:+.2f} [{q1:+.2f}, {q3:+.2f}] us per call, against {step:.2f} us per step "
+              f"({100 * med / step:.1f} %)")
     print(f"\nan empty call (sim.step(0) on a finished run, a Python list comprehension): {empty_call() * 1e6:.3f} us")
     n, steps, rows = threads_figure()
     print(f"\ntwo simulations of column-1d at D = 2 m ({n} particles, {steps} steps each), threads=1 each:")
