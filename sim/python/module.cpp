@@ -30,7 +30,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
-#include <sstream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -267,6 +267,26 @@ bool on_main_thread() {
   return threading.attr("current_thread")().is(threading.attr("main_thread")());
 }
 
+/// Our SIGINT handler while it lives (restored on every way out, exceptions
+/// included).
+class static_stage_sigint_scope {
+ public:
+  explicit static_stage_sigint_scope(std::atomic<bool>* stop) {
+    g_static_tripped.store(false);
+    g_static_stop.store(stop);
+    old_ = PyOS_setsig(SIGINT, static_stage_sigint);
+  }
+  ~static_stage_sigint_scope() {
+    PyOS_setsig(SIGINT, old_);
+    g_static_stop.store(nullptr);
+  }
+  static_stage_sigint_scope(const static_stage_sigint_scope&) = delete;
+  static_stage_sigint_scope& operator=(const static_stage_sigint_scope&) = delete;
+
+ private:
+  PyOS_sighandler_t old_ = nullptr;
+};
+
 /// The first call: the static stage of a scene with gravity (step(0) does
 /// only that), with Ctrl-C stopping it through the stop flag.
 void warm_up(py_simulation& w) {
@@ -274,22 +294,18 @@ void warm_up(py_simulation& w) {
   auto signal = py::module_::import("signal");
   const bool ours = on_main_thread() &&
                     signal.attr("getsignal")(SIGINT).is(signal.attr("default_int_handler"));
-  PyOS_sighandler_t old = nullptr;
-  if (ours) {
-    g_static_tripped.store(false);
-    g_static_stop.store(w.stop.get());
-    old = PyOS_setsig(SIGINT, static_stage_sigint);
-  }
+  bool tripped = false;
   {
-    py::gil_scoped_release nogil;
-    w.sim->step(0);
-  }
-  if (ours) {
-    PyOS_setsig(SIGINT, old);
-    g_static_stop.store(nullptr);
+    std::optional<static_stage_sigint_scope> handler;
+    if (ours) handler.emplace(w.stop.get());
+    {
+      py::gil_scoped_release nogil;
+      w.sim->step(0);
+    }
+    tripped = ours && g_static_tripped.load();
   }
   w.warmed = true;
-  if (ours && g_static_tripped.load()) {
+  if (tripped) {
     PyErr_SetString(PyExc_KeyboardInterrupt,
                     "interrupted in the static stage under gravity: the run is over (stopped)");
     throw py::error_already_set();
