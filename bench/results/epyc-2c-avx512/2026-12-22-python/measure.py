@@ -1,7 +1,7 @@
 """The cost of the Python boundary and the speed-up of simulations in Python
 threads (issue 18). Run from the repository's root:
     PYTHONPATH=build/release/python /usr/bin/python3 \
-        bench/results/epyc-2c-avx512/2026-12-22-python/measure.py [--quick]
+        bench/results/epyc-2c-avx512/2026-12-22-python/measure.py [--quick] [--threads-only]
 1. Per step: N calls sim.step(1) from a Python loop against one call
    sim.step(N) (the C++ loop, its GIL released in ~50 ms chunks), and the C++
    program step_loop.cpp (simulation::step(1) N times) when built by
@@ -24,6 +24,7 @@ import mpsquake
 CASES = Path("cases")
 HERE = Path(__file__).resolve().parent
 quick = "--quick" in sys.argv
+threads_only = "--threads-only" in sys.argv
 SCENES = [  # name, file, overrides, steps timed
     ("small elastic", "column-1d.toml", {"lattice.D": 4}, 10000),
     ("small failure", "centrifuge-collapse.toml", {"lattice.D": 2.5, "output.snapshot_dt_s": 0}, 20000),
@@ -137,7 +138,7 @@ if __name__ == "__main__":
           f"load average before {os.getloadavg()[0]:.2f}; minimum over 5 (Python) and 3 (C++) repetitions")
     print("| scene | particles | step(1) from a Python loop (us/step) | one step(N) (us/step) | C++ loop of simulation::step(1) (us/step) | Python overhead per call (us) |")
     print("|---|---|---|---|---|---|")
-    for name, f, o, n in SCENES:
+    for name, f, o, n in ([] if threads_only else SCENES):
         if quick:
             n = max(10, n // 20)
         np_, loop, one = per_step(f, o, n)
@@ -146,7 +147,7 @@ if __name__ == "__main__":
         print(f"| {name}: {f} {o} | {np_} | {loop * 1e6:.2f} | {one * 1e6:.2f} | {cpp_s} | {(loop - (cpp or one)) * 1e6:.2f} |")
     print("\npaired blocks (500 step(1) calls against one step(500), alternated 60 times): "
           "Python's cost per call, median [quartiles] in us")
-    for name, f, o in (("column D = 4 m", "column-1d.toml", {"lattice.D": 4, "run.duration_s": 300.0}),
+    for name, f, o in () if threads_only else (("column D = 4 m", "column-1d.toml", {"lattice.D": 4, "run.duration_s": 300.0}),
                        ("centrifuge D = 2.5 m", "centrifuge-collapse.toml",
                         {"lattice.D": 2.5, "output.snapshot_dt_s": 0})):
         med, q1, q3, step = paired(f, o, rounds=10 if quick else 60)
