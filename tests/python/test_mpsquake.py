@@ -281,6 +281,12 @@ def test_ctrl_c_stops_a_run_between_steps_and_it_goes_on():
     assert took < 2.0  # stopped within a chunk (about 50 ms) of the signal, not at the end
     n = s.steps
     assert s.step(10) and s.steps == n + 10
+    # consistent: going on gives the bits of a run never interrupted
+    t_end = s.time + 0.05
+    s.run_until(t_end)
+    ref = mpsquake.Simulation(COLUMN, threads=1, overrides={"lattice.D": 2, "run.duration_s": 3})
+    ref.run_until(t_end)
+    assert ref.steps == s.steps and bits(ref) == bits(s)
 
 
 def test_stage_report_of_a_collapse_scene():
