@@ -196,7 +196,25 @@ std::vector<std::string> to_overrides(const py::object& o) {
 
 scene scene_from_dict(const py::dict& d, const py::object& overrides, const std::string& source) {
   const std::vector<std::string> ov = to_overrides(overrides);
-  return parse_scene(dict_to_toml(d), source, ov);
+  try {
+    return parse_scene(dict_to_toml(d), source, ov);
+  } catch (const scene_error& e) {
+    // "<dict>:23:11: key: ..." -> "<dict>: key: ...": the line and column
+    // are those of the TOML text written from the dict, not the user's
+    std::string m = e.what();
+    const std::string head = source + ":";
+    if (m.compare(0, head.size(), head) == 0) {
+      std::size_t i = head.size();
+      auto digits = [&] {
+        const std::size_t j = i;
+        while (i < m.size() && std::isdigit(static_cast<unsigned char>(m[i]))) ++i;
+        return i > j;
+      };
+      if (digits() && i < m.size() && m[i] == ':' && (++i, digits()) && i < m.size() && m[i] == ':')
+        m = head + m.substr(i + 1);
+    }
+    throw scene_error(m);
+  }
 }
 
 scene scene_from_file(const std::filesystem::path& file, const py::object& overrides) {

@@ -75,8 +75,12 @@ def test_bad_scene_raises_scene_error_with_the_programs_message(tmp_path):
         assert r.returncode != 0 and msg in r.stderr, (msg, r.stderr)
     d = tomllib.loads(COLUMN.read_text())
     del d["run"]["duration_s"]
-    with pytest.raises(mpsquake.SceneError, match=r"<dict>.*duration_s"):
+    with pytest.raises(mpsquake.SceneError, match=r"^<dict>: run.duration_s: "):
         mpsquake.scene_from_dict(d)
+    d = tomllib.loads(COLUMN.read_text())
+    d["materials"][1]["poisson"] = 0.7  # no line:column of the TOML text written from the dict
+    with pytest.raises(mpsquake.SceneError, match=r"^my scene: materials\[1\]\.poisson: expected .* got 0\.7$"):
+        mpsquake.scene_from_dict(d, source="my scene")
     with pytest.raises(mpsquake.SceneError, match="lattice.DD"):
         mpsquake.load_scene(COLUMN, {"lattice.DD": 3})
     with pytest.raises(mpsquake.SceneError, match="nowhere.toml"):
