@@ -434,9 +434,7 @@ py::dict receiver_dict(py_simulation& w) {
   d["particle"] = copy_array(pid, {py::ssize_t(pid.size())});
   d["filter"] = r.filter;
   d["t"] = copy_array(r.t, {ns});
-  // a sample's acc is written one step after its vel/disp: the arrays may
-  // differ in length by a sample while the run goes on; each is shaped by
-  // its own length
+  // each record shaped by its own length (they are written together)
   auto rec = [&](const std::vector<double>& v) {
     const py::ssize_t s = nr ? py::ssize_t(v.size()) / (2 * nr) : 0;
     std::vector<double> c(v.begin(), v.begin() + s * 2 * nr);
@@ -665,7 +663,8 @@ PYBIND11_MODULE(_core, m) {
            "receivers() -> dict\n\n"
            "The receiver records so far, copied (the records grow, and reallocate, as the run "
            "goes): names, at [R, 2], particle [R], filter, t [S], acc/vel/disp [S, R, 2] (m/s2, "
-           "m/s, m). acc may hold one sample fewer than t while the run goes on.")
+           "m/s, m): the samples written so far (a low-pass filtered record: those the "
+           "filter's window is past).")
       .def("stages", &stage_dicts,
            "stages() -> list[dict]\n\nThe stage report of the table motion so far (scenes with a "
            "collapse criterion): stage, amplitude, t_end, slope_top_ux, slope_top_uy, slipping, "
