@@ -564,26 +564,34 @@ PYBIND11_MODULE(_core, m) {
   m.def("scene_to_toml", &dict_to_toml, py::arg("scene"), "The TOML text a scene dict is read as (for a look or to save it as a file).");
 
   py::class_<py_simulation> cls(m, "Simulation",
-      "Simulation(scene, threads=0, overrides=None, progress=False)\n\n"
+      "Simulation(scene, threads=0, overrides=None, progress=False, kernels='best')\n\n"
       "One simulation of a scene (a Scene, a file path or a dict). `threads`: workers of its "
-      "own executor (0: all cores). The GIL is released while it steps, so simulations in "
+      "own executor (0: all cores). `kernels`: the kernels' instruction set, as the program's "
+      "--isa (best, scalar, sse2, avx2, avx512: the same bits from each). The GIL is released while it steps, so simulations in "
       "several Python threads run at the same time (give each threads=1 .. cores/n). A "
       "simulation is stepped by one thread at a time.\n\n"
       "State arrays (particles(), ux, ...) are read-only NumPy views of the simulation's memory, "
       "valid until the next step: copy them (np.array(a)) to keep them. Receivers are copies.");
-  cls.def(py::init([](const py::object& sc, unsigned threads, const py::object& overrides, bool progress) {
+  cls.def(py::init([](const py::object& sc, unsigned threads, const py::object& overrides, bool progress,
+                      const std::string& kernels) {
              auto w = std::make_unique<py_simulation>();
+             simulation_options opt = make_options(*w, threads, progress);
+             try {
+               opt.kernels = parse_isa(kernels);
+             } catch (const std::exception& e) {
+               throw py::value_error(std::string("kernels: ") + e.what());
+             }
              const scene s = as_scene(sc, overrides);
              try {
                py::gil_scoped_release nogil;
-               w->sim = std::make_unique<simulation>(s, make_options(*w, threads, progress));
+               w->sim = std::make_unique<simulation>(s, opt);
              } catch (const std::invalid_argument& e) {
                throw scene_error(e.what());
              }
              return w;
            }),
            py::arg("scene"), py::arg("threads") = 0u, py::arg("overrides") = py::none(),
-           py::arg("progress") = false)
+           py::arg("progress") = false, py::arg("kernels") = "best")
       .def_static("restore", [](const std::filesystem::path& file, unsigned threads, bool progress) {
              auto w = std::make_unique<py_simulation>();
              {

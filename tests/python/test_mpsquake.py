@@ -136,6 +136,20 @@ def test_views_are_read_only_and_without_copies():
     assert not np.array_equal(c["ux"], s.ux)
 
 
+def test_every_instruction_set_gives_the_same_bits():
+    runs = {}
+    for k in ("scalar", "best"):
+        a = mpsquake.Simulation(COLUMN, threads=1, overrides=SMALL, kernels=k)
+        b = mpsquake.Simulation(CENTRIFUGE, threads=1, kernels=k, overrides={
+            "lattice.D": 2.5, "run.duration_s": 3.0, "output.snapshot_dt_s": 0})
+        a.run(), b.run()
+        runs[k] = (bits(a), bits(b), b.result()["kernels"])
+    assert runs["scalar"][2] == "scalar"
+    assert runs["scalar"][:2] == runs["best"][:2]
+    with pytest.raises(ValueError, match="kernels: .*avx9"):
+        mpsquake.Simulation(COLUMN, kernels="avx9")
+
+
 def test_the_arrays_one_by_one_hold_no_dangling_reference():
     # each property is a new view of the same memory, and taking many leaks
     # or drops no reference (a dangling dict item once gave a 'str' back)
