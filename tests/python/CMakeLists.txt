@@ -14,9 +14,8 @@ if(TARGET mpsquake_python)
                      ${CMAKE_CURRENT_BINARY_DIR}/install ${MPSQUAKE_PYTHON_INSTALL_DIR} ${PROJECT_SOURCE_DIR})
     set_tests_properties(python_install PROPERTIES LABELS "python" TIMEOUT 120)
   endif()
-endif()
-if(TARGET mpsquake_python)
-  # the examples of examples/python run clean (small sizes, D = 2.5 m: about 10 s together)
+  # the examples of examples/python run clean (small sizes, D = 2.5 m: 13 s
+  # together on the idle 2-core VM, up to 47 s when it is loaded)
   add_test(NAME python_examples
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_examples.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/examples)
   set_tests_properties(python_examples PROPERTIES LABELS "python" TIMEOUT 300
