@@ -13,6 +13,8 @@ if [[ ${1:-all} != program ]]; then
   pkgs+=(catch2 libbenchmark-dev)  # tests/, bench/
   pkgs+=(calculix-ccx)  # bench/calculix: the CalculiX reference of wave-slope, tests/calculix
   pkgs+=(gfortran pkg-config)  # examples/fortran_host.f90 (the C API from Fortran), tests/package: a C consumer through mpsquake.pc
+  # the Python module (sim/python), its tests (tests/python) and examples (examples/python)
+  pkgs+=(python3-dev pybind11-dev python3-pytest python3-scipy python3-optuna)
 fi
 missing=()
 for p in "${pkgs[@]}"; do

@@ -85,3 +85,9 @@ endforeach()
 
 # the C API: libmpsquake.so.1 (sim/capi, include/mpsquake/mpsquake.h)
 add_subdirectory(capi)
+
+# the Python module (sim/python; built when /usr/bin/python3's headers and pybind11 are found)
+option(MPSQUAKE_BUILD_PYTHON "Build the Python module mpsquake (needs python3-dev, pybind11-dev)" ON)
+if(MPSQUAKE_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
