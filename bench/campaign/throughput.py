@@ -11,7 +11,7 @@ samples three ways, in one sitting:
 Then the same campaign with early stop on (particle-steps saved), and a
 checkpoint of the largest sample (write time and size).
 
-    bench/campaign/throughput.py [--samples N] [--out RESULTS_DIR]
+    bench/campaign/throughput.py [--samples N] [--out RESULTS_DIR] [--identity]
 
 Defaults: 64 samples of cases/campaigns/centrifuge-cohesion.toml (D = 2 m)
 and of cases/campaigns/wave-slope-stiffness.toml (D = 8 m); the figures go
@@ -90,11 +90,53 @@ def measure(src, samples, cores, tmp):
     }
 
 
+def rows(db):
+    return subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "tests", "cli", "campaign_rows.py"), db],
+                          stdout=subprocess.PIPE, text=True, check=True).stdout
+
+
+def identity(src, samples, cores, tmp):
+    """The same campaign on 1 process, on 3 MPI ranks, and killed (SIGKILL) at a
+    random moment and resumed: the stores' rows compared."""
+    import random
+    f = campaign_copy(src, tmp, samples, early_stop=True)
+    out = {}
+    one = os.path.join(tmp, "id-one")
+    w1, _ = sh([EXE, "campaign", f, "--out", one, "--quiet", "--threads", str(cores)])
+    out["one_process_wall_s"] = w1
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    mpi = os.path.join(tmp, "id-mpi")
+    t = time.perf_counter()
+    p = subprocess.run(["mpirun", "--oversubscribe", "-np", "3", EXE, "campaign", f, "--out", mpi, "--quiet",
+                        "--threads", "1"], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    out["mpi3_wall_s"] = time.perf_counter() - t
+    out["mpi3_rc"] = p.returncode
+    kill = os.path.join(tmp, "id-kill")
+    delay = random.Random(os.getpid()).uniform(0.1, 0.9) * w1
+    q = subprocess.Popen([EXE, "campaign", f, "--out", kill, "--quiet", "--threads", str(cores)],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    time.sleep(delay)
+    q.kill()
+    q.wait()
+    done_at_kill = rows(os.path.join(kill, "campaign.sqlite")).count("'done'")
+    sh([EXE, "campaign", f, "--out", kill, "--quiet", "--threads", str(cores)])
+    ref = rows(os.path.join(one, "campaign.sqlite"))
+    out.update({"kill_at_s": delay, "done_at_kill": done_at_kill, "rows": ref.count("\n") - 1,
+                "mpi3_identical": rows(os.path.join(mpi, "campaign.sqlite")) == ref,
+                "kill_resume_identical": rows(os.path.join(kill, "campaign.sqlite")) == ref})
+    print(f"{os.path.relpath(src, ROOT)}: {out['rows']} rows; 3 MPI ranks identical: {out['mpi3_identical']} "
+          f"({out['mpi3_wall_s']:.1f} s against {w1:.1f} s); kill -9 at {delay:.1f} s ({done_at_kill} done) and resumed "
+          f"identical: {out['kill_resume_identical']}", flush=True)
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--samples", type=int, default=64)
     ap.add_argument("--out")
     ap.add_argument("--cores", type=int, default=os.cpu_count())
+    ap.add_argument("--identity", action="store_true",
+                    help="also: 1 process against 3 MPI ranks against a kill -9 and resume (the centrifuge campaign)")
     a = ap.parse_args()
     if not os.path.exists(EXE):
         sys.exit(f"{EXE}: not built (cmake --preset release && cmake --build --preset release)")
@@ -111,10 +153,12 @@ def main():
                   f"{r['speedup_vs_one_by_one']:.2f}x one by one, {100 * r['efficiency_vs_ideal']:.0f} % of ideal; "
                   f"early stop {r['early_stop_wall_s']:.1f} s, "
                   f"{100 * r['early_stop_saved_particle_steps_share']:.0f} % of the particle-steps saved", flush=True)
+        ident = identity(os.path.join(ROOT, "cases", "campaigns", "centrifuge-cohesion.toml"), a.samples, a.cores,
+                         tmp) if a.identity else None
         if a.out:
             os.makedirs(a.out, exist_ok=True)
             with open(os.path.join(a.out, "throughput.json"), "w") as f:
-                json.dump({"load_average_at_end": os.getloadavg(), "results": res}, f, indent=1)
+                json.dump({"load_average_at_end": os.getloadavg(), "results": res, "identity": ident}, f, indent=1)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 
