@@ -9,7 +9,9 @@ response, slope collapse), driven from scripts.
     rec = sim.receivers()      # t [S], acc/vel/disp [S, R, 2] (copies)
 
 The compiled part is mpsquake._core (sim/python/module.cpp); this package
-re-exports it and is where pure-Python helpers go (a campaign driver later).
+re-exports it. Campaigns and calibration: mpsquake.campaign,
+mpsquake.campaign_samples, mpsquake.calibrate (docs/campaigns.md,
+docs/calibration.md).
 Documentation: docs/python.md.
 """
 from ._core import (  # noqa: F401
@@ -19,6 +21,9 @@ from ._core import (  # noqa: F401
     load_scene,
     scene_from_dict,
     scene_to_toml,
+    campaign,
+    campaign_samples,
+    calibrate,
     __version__,
 )
 
@@ -27,4 +32,4 @@ for _c in (SceneError, Scene, Simulation):  # shown as mpsquake.X, not mpsquake.
 del _c
 
 __all__ = ["SceneError", "Scene", "Simulation", "load_scene", "scene_from_dict",
-           "scene_to_toml", "__version__"]
+           "scene_to_toml", "campaign", "campaign_samples", "calibrate", "__version__"]

@@ -50,6 +50,22 @@ def scene_from_dict(scene: Mapping[str, Any], overrides: _Overrides = None,
 def scene_to_toml(scene: Mapping[str, Any]) -> str:
     """The TOML text a scene dict is read as."""
 
+def campaign_samples(file: _Path, sets: _Overrides = None) -> list[dict[str, Any]]:
+    """The samples of a campaign file (index, hash, overrides, values, motion,
+    particles), validated. Raises SceneError."""
+
+def campaign(file: _Path, out: _Path, threads: int = 0, sets: _Overrides = None, shard: str = "",
+             progress: bool = False, limit: int = 0, retry_failed: bool = False) -> dict[str, Any]:
+    """Runs the samples not done yet into out/campaign.sqlite (resuming), as
+    `mpsquake campaign`. GIL released; Ctrl-C raises KeyboardInterrupt after
+    the running samples have checkpointed. Returns the counts."""
+
+def calibrate(file: _Path, out: _Path, threads: int = 0, sets: _Overrides = None,
+              progress: bool = False) -> dict[str, Any]:
+    """Searches a calibration file's unknowns for its target, as `mpsquake
+    calibrate`; every evaluation a row of out/campaign.sqlite. Returns met,
+    answer, lower, upper, message, evaluations."""
+
 class Simulation:
     """One simulation of a scene. The GIL is released while it steps; one
     thread steps it at a time. State arrays are read-only views valid until

@@ -23,7 +23,7 @@ endif()
 message(STATUS "mpsquake: the Python module for ${Python3_EXECUTABLE} ${Python3_VERSION}, pybind11 ${pybind11_VERSION}")
 
 set(_pkg ${PROJECT_BINARY_DIR}/python/mpsquake)
-pybind11_add_module(mpsquake_python module.cpp)
+pybind11_add_module(mpsquake_python module.cpp campaigns.cpp)
 mpsquake_target_defaults(mpsquake_python)
 target_link_libraries(mpsquake_python PRIVATE mpsquake_sim)
 target_compile_definitions(mpsquake_python PRIVATE MPSQUAKE_VERSION="${PROJECT_VERSION}")

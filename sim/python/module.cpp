@@ -504,6 +504,8 @@ std::string scene_repr(const scene& s) {
 
 }  // namespace
 
+void bind_campaigns(py::module_& m);  // sim/python/campaigns.cpp
+
 PYBIND11_MODULE(_core, m) {
   m.doc() = "mpsquake: MPS simulations of elastic solids (earthquake response, slope collapse) "
             "from Python. See docs/python.md.";
@@ -700,4 +702,5 @@ PYBIND11_MODULE(_core, m) {
     },
                               docs.back().c_str());
   }
+  bind_campaigns(m);
 }
