@@ -12,6 +12,7 @@ namespace mpsquake {
 namespace {
 struct bond_d {
   double ex, ey, rx, ry, w, inv_r0;
+  double f = 1, a = 1, aj = 1;  // surface correction (model::bond_factor, ...)
 };
 template <class Real>
 bond_d bond_at(const model<Real>& m, std::size_t i, int k) {
@@ -30,6 +31,11 @@ bond_d bond_at(const model<Real>& m, std::size_t i, int k) {
   b.inv_r0 = m.inv_r0[off];
   b.w = std::max(m.re * b.inv_r0 - 1, 0.0);
   if (j == i) b.w = 0;  // missing neighbour
+  if (!m.bond_factor.empty()) {
+    b.f = double(m.bond_factor[off]);
+    b.a = double(m.press_factor[off]);
+    b.aj = double(m.press_factor_j[off]);
+  }
   return b;
 }
 }  // namespace
@@ -66,9 +72,9 @@ energy total_energy(const model<Real>& m, const Real* vx, const Real* vy, const 
       const bond_d b = bond_at(m, i, k);
       const std::size_t j = std::size_t(m.nbr[m.slot(k, i)]);
       const double mub = 0.5 * (double(m.mu[i]) + double(m.mu[j]));
-      const double K = double(pc.k_normal) * mub * b.w * b.inv_r0 * b.inv_r0;
+      const double K = double(pc.k_normal) * mub * (b.w * b.f) * b.inv_r0 * b.inv_r0;
       e.bond += 0.25 * K * (b.ex * b.ex + b.ey * b.ey);  // each bond is seen twice
-      acc += b.w * (b.ex * b.rx + b.ey * b.ry) / std::hypot(b.rx, b.ry) * b.inv_r0;
+      acc += (b.w * b.a) * (b.ex * b.rx + b.ey * b.ry) / std::hypot(b.rx, b.ry) * b.inv_r0;
     }
     (void)s;
     if (m.lam[i] != 0) {  // lambda < 0 (nu < 0) gives a negative term: still the potential
@@ -89,8 +95,8 @@ void virial_stress(const model<Real>& m, double* sxx, double* syy, double* sxy) 
       const bond_d b = bond_at(m, i, k);
       const std::size_t j = std::size_t(m.nbr[m.slot(k, i)]);
       const double mub = 0.5 * (double(m.mu[i]) + double(m.mu[j]));
-      const double K = double(pc.k_normal) * mub * b.w * b.inv_r0 * b.inv_r0;
-      const double kp = double(pc.k_pressure_force) * b.w * (double(m.p[i]) + double(m.p[j])) /
+      const double K = double(pc.k_normal) * mub * (b.w * b.f) * b.inv_r0 * b.inv_r0;
+      const double kp = double(pc.k_pressure_force) * b.w * (b.a * double(m.p[i]) + b.aj * double(m.p[j])) /
                         (b.rx * b.rx + b.ry * b.ry);
       const double fx = K * b.ex - kp * b.rx, fy = K * b.ey - kp * b.ry;
       a += b.rx * fx;
@@ -147,8 +153,12 @@ void virial_stress(const model<Real>& m, const neighbour_view<Real>& nvb,
                        double(bs.r0y[o]));
       const double mub = 0.5 * (double(m.mu[i]) + double(m.mu[j]));
       const double ir0 = double(bs.inv_r0[o]);
-      const double kn = kn0 * mub * w * ir0 * ir0;
-      const double kp = kpf * w * (double(m.p[i]) + double(m.p[j])) / b.rr;
+      // surface correction: the factors of the slot (nvb.factor, ...)
+      const double f = nvb.factor ? double(nvb.factor[o]) : 1.0;
+      const double ai = nvb.factor ? double(nvb.pfactor[o]) : 1.0;
+      const double aj = nvb.factor ? double(nvb.pfactor_j[o]) : 1.0;
+      const double kn = kn0 * mub * (w * f) * ir0 * ir0;
+      const double kp = kpf * w * (ai * double(m.p[i]) + aj * double(m.p[j])) / b.rr;
       add(b, kn * b.ex - kp * b.rx, kn * b.ey - kp * b.ry);
     }
     for (std::int32_t q = 0; q < cv.count[i]; ++q) {  // contacts: compression only, capped shear

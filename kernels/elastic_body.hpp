@@ -110,6 +110,47 @@ struct elastic_body {
     return w;
   }
 
+  // The surface correction (F, neighbour_view::factor): the pair weight
+  // f_ij w (Eqs. 8, 9), i's pressure weight a_ij w (Eq. 13) and the pressure
+  // force's a_ij p_i + a_ji p_j (Eq. 12) of slot k. Without F: w, w and
+  // p_i + p_j, the uncorrected terms (and the same bits where the factors
+  // are 1).
+  template <bool F>
+  MPSQUAKE_ALWAYS_INLINE static B pair_w(const neighbour_view<Real>& nv, int k, std::size_t i, const B& w) {
+    if constexpr (F)
+      return w * P::load(nv.factor + nv.at(k, i));
+    else
+      return w;
+  }
+  template <bool F>
+  MPSQUAKE_ALWAYS_INLINE static B press_w(const neighbour_view<Real>& nv, int k, std::size_t i, const B& w) {
+    if constexpr (F)
+      return w * P::load(nv.pfactor + nv.at(k, i));
+    else
+      return w;
+  }
+  template <bool F>
+  MPSQUAKE_ALWAYS_INLINE static B press_sum(const neighbour_view<Real>& nv, int k, std::size_t i,
+                                            const B& pi, const B& pj) {
+    if constexpr (F)
+      return pi * P::load(nv.pfactor + nv.at(k, i)) + pj * P::load(nv.pfactor_j + nv.at(k, i));
+    else
+      return pi + pj;
+  }
+
+  // Runs fn(L, F) with the layout (lattice or general) and the surface
+  // factor (present or not) as compile-time constants: chosen once per call.
+  template <class Fn>
+  MPSQUAKE_ALWAYS_INLINE static void by_layout(const neighbour_view<Real>& nv, Fn&& fn) {
+    using T = std::true_type;
+    using N = std::false_type;
+    if (nv.lattice_r0x) {
+      if (nv.factor) fn(T{}, T{}); else fn(T{}, N{});
+    } else {
+      if (nv.factor) fn(N{}, T{}); else fn(N{}, N{});
+    }
+  }
+
   // the kinematics of slot k, b located (locate) with b.j0 >= 0 iff Run
   template <bool Lattice, bool Run>
   MPSQUAKE_ALWAYS_INLINE static void kinematics(const neighbour_view<Real>& nv, const state_view<Real>& s,
@@ -140,7 +181,7 @@ struct elastic_body {
   }
 
   // p_i (Eq. 13) from c_ij (Eq. 5); 0 - x as xsimd negates
-  template <bool L>
+  template <bool L, bool F>
   static void pressure_t(const neighbour_view<Real>& nv, const material_view<Real>& mv,
                          const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
                          std::size_t begin, std::size_t end) {
@@ -156,7 +197,7 @@ struct elastic_body {
         for_slot(nv, k, i, b, [&](auto run) {
           kinematics<L, decltype(run)::value>(nv, s, o, re, k, i, self, b);
           const B c = (b.ex * b.rx + b.ey * b.ry) / P::sqrt(b.rr);
-          acc = acc + (b.w * c) * b.inv_r0;
+          acc = acc + (press_w<F>(nv, k, i, b.w) * c) * b.inv_r0;
         });
       }
       P::store(p + i, (P::set1(Real(0)) - P::load(mv.lam + i) * kp) * acc);
@@ -165,7 +206,7 @@ struct elastic_body {
 
   // Restoring force and torque of the batch (Eqs. 8, 9, 12, 16):
   // (k_n / 2) (mu_i + mu_j) == k_n ((mu_i + mu_j) / 2) bitwise
-  template <bool L>
+  template <bool L, bool F>
   MPSQUAKE_ALWAYS_INLINE static void pair_sum(const neighbour_view<Real>& nv,
                                               const material_view<Real>& mv,
                                               const state_view<Real>& s, const pair_coeffs<Real>& pc,
@@ -187,8 +228,8 @@ struct elastic_body {
       for_slot(nv, k, i, b, [&](auto run) {
         constexpr bool R = decltype(run)::value;
         kinematics<L, R>(nv, s, o, re, k, i, self, b);
-        const B kn = ((kh * (mui + fetch<R>(mv.mu, b))) * b.w) * (b.inv_r0 * b.inv_r0);
-        const B kp = ((kpf * b.w) * (pi + fetch<R>(p, b))) / b.rr;
+        const B kn = ((kh * (mui + fetch<R>(mv.mu, b))) * pair_w<F>(nv, k, i, b.w)) * (b.inv_r0 * b.inv_r0);
+        const B kp = ((kpf * b.w) * press_sum<F>(nv, k, i, pi, fetch<R>(p, b))) / b.rr;
         fx = fx + (kn * b.ex - kp * b.rx);
         fy = fy + (kn * b.ey - kp * b.ry);
         tq = tq + kn * (b.rx * b.ey - b.ry * b.ex);
@@ -197,14 +238,14 @@ struct elastic_body {
     tq = half * tq;
   }
 
-  template <bool L>
+  template <bool L, bool F>
   static void force_t(const neighbour_view<Real>& nv, const material_view<Real>& mv,
                       const state_view<Real>& s, const pair_coeffs<Real>& pc, const Real* p,
                       const force_view<Real>& out, std::size_t begin, std::size_t end) {
     const S lanes = P::lanes();
     for (std::size_t i = begin; i < end; i += W) {
       B fx, fy, tq;
-      pair_sum<L>(nv, mv, s, pc, p, i, lanes, fx, fy, tq);
+      pair_sum<L, F>(nv, mv, s, pc, p, i, lanes, fx, fy, tq);
       P::store(out.fx + i, fx);
       P::store(out.fy + i, fy);
       P::store(out.tq + i, tq);
@@ -308,13 +349,12 @@ struct elastic_body {
   static void pressure(const neighbour_view<Real>& nv, const material_view<Real>& mv,
                        const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
                        std::size_t b, std::size_t e) {
-    nv.lattice_r0x ? pressure_t<true>(nv, mv, s, pc, p, b, e) : pressure_t<false>(nv, mv, s, pc, p, b, e);
+    by_layout(nv, [&](auto L, auto F) { pressure_t<L.value, F.value>(nv, mv, s, pc, p, b, e); });
   }
   static void force(const neighbour_view<Real>& nv, const material_view<Real>& mv,
                     const state_view<Real>& s, const pair_coeffs<Real>& pc, const Real* p,
                     const force_view<Real>& out, std::size_t b, std::size_t e) {
-    nv.lattice_r0x ? force_t<true>(nv, mv, s, pc, p, out, b, e)
-                   : force_t<false>(nv, mv, s, pc, p, out, b, e);
+    by_layout(nv, [&](auto L, auto F) { force_t<L.value, F.value>(nv, mv, s, pc, p, out, b, e); });
   }
 
   // ---- the solver's two-pass split (kernels.hpp: bond_pass and
@@ -326,7 +366,7 @@ struct elastic_body {
   // Bd (bond-form damping, damping_view): the same bonds also give p_beta
   // and the elastic pair part of g_beta, the damping model's (moduli d.mu,
   // d.lam), into d.p and d.g; without Bd the body is exactly the undamped one.
-  template <bool L, bool Bd = false>
+  template <bool L, bool F, bool Bd = false>
   static void bond_t(const neighbour_view<Real>& nv, const material_view<Real>& mv,
                      const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
                      const force_view<Real>& f, std::size_t begin, std::size_t end,
@@ -352,14 +392,15 @@ struct elastic_body {
           constexpr bool R = decltype(run)::value;
           kinematics<L, R>(nv, s, o, re, k, i, self, b);
           const B c = (b.ex * b.rx + b.ey * b.ry) / P::sqrt(b.rr);
-          acc = acc + (b.w * c) * b.inv_r0;
-          const B kn = ((kh * (mui + fetch<R>(mv.mu, b))) * b.w) * (b.inv_r0 * b.inv_r0);
+          acc = acc + (press_w<F>(nv, k, i, b.w) * c) * b.inv_r0;
+          const B wp = pair_w<F>(nv, k, i, b.w);
+          const B kn = ((kh * (mui + fetch<R>(mv.mu, b))) * wp) * (b.inv_r0 * b.inv_r0);
           const B rxe = b.rx * b.ey - b.ry * b.ex;
           fx = fx + kn * b.ex;
           fy = fy + kn * b.ey;
           tq = tq + kn * rxe;
           if constexpr (Bd) {
-            const B kb = ((kh * (mubi + fetch<R>(d.mu, b))) * b.w) * (b.inv_r0 * b.inv_r0);
+            const B kb = ((kh * (mubi + fetch<R>(d.mu, b))) * wp) * (b.inv_r0 * b.inv_r0);
             gx = gx + kb * b.ex;
             gy = gy + kb * b.ey;
             gq = gq + kb * rxe;
@@ -380,7 +421,7 @@ struct elastic_body {
     }
   }
 
-  template <bool L, bool Damped, bool Bd = false>
+  template <bool L, bool F, bool Damped, bool Bd = false>
   static void pressure_integrate_t(const neighbour_view<Real>& nv, const material_view<Real>& mv,
                                    const state_view<Real>& s, const pair_coeffs<Real>& pc,
                                    const Real* p, const force_view<Real>& f,
@@ -414,11 +455,11 @@ struct elastic_body {
           const B ry = r0y + (fetch<R>(s.uy, b) - uyi);
           const B rr = rx * rx + ry * ry;
           const B w = weight<L, R>(b, re, inv_r0, self);
-          const B kp = ((kpf * w) * (pi + fetch<R>(p, b))) / rr;
+          const B kp = ((kpf * w) * press_sum<F>(nv, k, i, pi, fetch<R>(p, b))) / rr;
           fx = fx - kp * rx;
           fy = fy - kp * ry;
           if constexpr (Bd) {
-            const B kb = ((kpf * w) * (pbi + fetch<R>(d.p, b))) / rr;
+            const B kb = ((kpf * w) * press_sum<F>(nv, k, i, pbi, fetch<R>(d.p, b))) / rr;
             gx = gx - kb * rx;
             gy = gy - kb * ry;
           }
@@ -441,7 +482,7 @@ struct elastic_body {
   static void bond(const neighbour_view<Real>& nv, const material_view<Real>& mv,
                    const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
                    const force_view<Real>& f, std::size_t b, std::size_t e) {
-    nv.lattice_r0x ? bond_t<true>(nv, mv, s, pc, p, f, b, e) : bond_t<false>(nv, mv, s, pc, p, f, b, e);
+    by_layout(nv, [&](auto L, auto F) { bond_t<L.value, F.value>(nv, mv, s, pc, p, f, b, e); });
   }
   static void pressure_integrate(const neighbour_view<Real>& nv, const material_view<Real>& mv,
                                  const state_view<Real>& s, const pair_coeffs<Real>& pc,
@@ -449,9 +490,9 @@ struct elastic_body {
                                  const velocity_view<Real>& v, const state_out<Real>& o,
                                  const step_params<Real>& sp, const force_view<Real>& store,
                                  std::size_t b, std::size_t e) {
-    nv.lattice_r0x
-        ? pressure_integrate_t<true, false>(nv, mv, s, pc, p, f, {}, v, o, sp, store, b, e)
-        : pressure_integrate_t<false, false>(nv, mv, s, pc, p, f, {}, v, o, sp, store, b, e);
+    by_layout(nv, [&](auto L, auto F) {
+      pressure_integrate_t<L.value, F.value, false>(nv, mv, s, pc, p, f, {}, v, o, sp, store, b, e);
+    });
   }
   static void pressure_integrate_damped(const neighbour_view<Real>& nv,
                                         const material_view<Real>& mv, const state_view<Real>& s,
@@ -460,17 +501,16 @@ struct elastic_body {
                                         const velocity_view<Real>& v, const state_out<Real>& o,
                                         const step_params<Real>& sp, std::size_t b,
                                         std::size_t e) {
-    nv.lattice_r0x
-        ? pressure_integrate_t<true, true>(nv, mv, s, pc, p, f, d, v, o, sp, {}, b, e)
-        : pressure_integrate_t<false, true>(nv, mv, s, pc, p, f, d, v, o, sp, {}, b, e);
+    by_layout(nv, [&](auto L, auto F) {
+      pressure_integrate_t<L.value, F.value, true>(nv, mv, s, pc, p, f, d, v, o, sp, {}, b, e);
+    });
   }
 
   static void bond_damped(const neighbour_view<Real>& nv, const material_view<Real>& mv,
                           const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
                           const force_view<Real>& f, const damping_view<Real>& d, std::size_t b,
                           std::size_t e) {
-    nv.lattice_r0x ? bond_t<true, true>(nv, mv, s, pc, p, f, b, e, d)
-                   : bond_t<false, true>(nv, mv, s, pc, p, f, b, e, d);
+    by_layout(nv, [&](auto L, auto F) { bond_t<L.value, F.value, true>(nv, mv, s, pc, p, f, b, e, d); });
   }
   static void pressure_integrate_bond_damped(const neighbour_view<Real>& nv,
                                              const material_view<Real>& mv,
@@ -480,9 +520,9 @@ struct elastic_body {
                                              const velocity_view<Real>& v, const state_out<Real>& o,
                                              const step_params<Real>& sp, std::size_t b,
                                              std::size_t e) {
-    nv.lattice_r0x
-        ? pressure_integrate_t<true, true, true>(nv, mv, s, pc, p, f, d, v, o, sp, {}, b, e)
-        : pressure_integrate_t<false, true, true>(nv, mv, s, pc, p, f, d, v, o, sp, {}, b, e);
+    by_layout(nv, [&](auto L, auto F) {
+      pressure_integrate_t<L.value, F.value, true, true>(nv, mv, s, pc, p, f, d, v, o, sp, {}, b, e);
+    });
   }
 
   static kernel_table<Real> table() {

@@ -9,6 +9,7 @@
 // by mask.
 #pragma once
 #include <cstddef>
+#include <type_traits>
 
 #include "mpsquake/failure.hpp"
 #include "pair_terms.hpp"
@@ -82,7 +83,25 @@ struct failure_body {
     return b;
   }
 
-  template <bool Lat>
+  // The surface correction (F: nv.factor, pfactor, pfactor_j at the slot's
+  // offset), as elastic_body's pair_w, press_w, press_sum: f w, a w and
+  // a_ij p_i + a_ji p_j; without F the uncorrected terms.
+  template <bool F>
+  static inline B fac(const Real* a, std::size_t off, const B& w) {
+    if constexpr (F)
+      return w * P::load(a + off);
+    else
+      return w;
+  }
+  template <bool F>
+  static inline B psum(const neighbour_view<Real>& nv, std::size_t off, const B& pi, const B& pj) {
+    if constexpr (F)
+      return pi * P::load(nv.pfactor + off) + pj * P::load(nv.pfactor_j + off);
+    else
+      return pi + pj;
+  }
+
+  template <bool Lat, bool F>
   static void pressure(const neighbour_view<Real>& nv, const bond_state_view<Real>& bs,
                        const material_view<Real>& mv, const state_view<Real>& s,
                        const pair_coeffs<Real>& pc, Real* p, std::size_t begin, std::size_t end) {
@@ -93,9 +112,10 @@ struct failure_body {
       B acc = P::set1(Real(0));
       const std::size_t base = nv.slot_base(i), step = nv.slot_step();
       for (int k = 0; k < nv.slots; ++k) {
-        const kin b = kinematics<Lat>(nv, bs, s, uxi, uyi, qsi, qci, i, k, base + std::size_t(k) * step, pc.re);
+        const std::size_t off = base + std::size_t(k) * step;
+        const kin b = kinematics<Lat>(nv, bs, s, uxi, uyi, qsi, qci, i, k, off, pc.re);
         const B c = (b.ex * b.rx + b.ey * b.ry) / P::sqrt(b.rr);
-        acc = acc + (b.w * c) * b.inv_r0;
+        acc = acc + (fac<F>(nv.pfactor, off, b.w) * c) * b.inv_r0;
       }
       P::store(p + i, (P::set1(Real(0)) - P::load(mv.lam + i) * kp) * acc);
     }
@@ -110,7 +130,7 @@ struct failure_body {
   // (found and undone in 5e0e0f0). Splitting this body into helpers that
   // pass a dozen lanes by reference is that kind of change, for a few lines
   // under the guideline, so it stays whole.
-  template <bool Lat, bool Jump>
+  template <bool Lat, bool Jump, bool F>
   static void force(const neighbour_view<Real>& nv, const bond_state_view<Real>& bs,
                     const strength_view<Real>& st, const material_view<Real>& mv,
                     const state_view<Real>& s, const pair_coeffs<Real>& pc, const Real* p,
@@ -177,8 +197,10 @@ struct failure_body {
         nslip = nslip + P::select(slip, one, zero);
         nbrk = nbrk + P::select(brk, one, zero);
         // the force of the updated bond (operation order of force_pass)
-        const B kn = ((kn0 * mub) * w) * (b.inv_r0 * b.inv_r0);
-        const B kp = ((kpf * w) * (pi + pj)) / b.rr;
+        // the surface correction scales the stiffness (f, a), not the stresses
+        // above: the criterion sees the corrected p and the bond's own strain
+        const B kn = ((kn0 * mub) * fac<F>(nv.factor, off, w)) * (b.inv_r0 * b.inv_r0);
+        const B kp = ((kpf * w) * psum<F>(nv, off, pi, pj)) / b.rr;
         const B gx = kn * ex - kp * b.rx;
         const B gy = kn * ey - kp * b.ry;
         const B gt = (half * kn) * (b.rx * ey - b.ry * ex);
@@ -191,8 +213,8 @@ struct failure_body {
           // on the cap, and the damping then sees its tangent change).
           // Without a break in the batch every lane adds the select's zero.
           if (any_brk) {
-            const B kn_o = ((kn0 * mub) * b.w) * (b.inv_r0 * b.inv_r0);
-            const B kp_o = ((kpf * b.w) * (pi + pj)) / b.rr;
+            const B kn_o = ((kn0 * mub) * fac<F>(nv.factor, off, b.w)) * (b.inv_r0 * b.inv_r0);
+            const B kp_o = ((kpf * b.w) * psum<F>(nv, off, pi, pj)) / b.rr;
             jx = jx + P::select(brk, (kn_o * b.ex - kp_o * b.rx) - gx, zero);
             jy = jy + P::select(brk, (kn_o * b.ey - kp_o * b.ry) - gy, zero);
             jt = jt + P::select(brk, (half * kn_o) * (b.rx * b.ey - b.ry * b.ex) - gt, zero);
@@ -234,16 +256,21 @@ struct failure_body {
                              const failure_counts<Real>& counts, const force_view<Real>& jump,
                              const force_view<Real>& out, std::size_t begin, std::size_t end) {
     const bool lat = bs.slot_sepx != nullptr;
-    if (jump.fx) {
-      if (lat)
-        force<true, true>(nv, bs, st, mv, s, pc, p, body, counts, jump, out, begin, end);
-      else
-        force<false, true>(nv, bs, st, mv, s, pc, p, body, counts, jump, out, begin, end);
+    auto go = [&](auto L, auto J, auto F) {
+      force<L.value, J.value, F.value>(nv, bs, st, mv, s, pc, p, body, counts, jump, out, begin, end);
+    };
+    using T = std::true_type;
+    using N = std::false_type;
+    if (nv.factor) {
+      if (jump.fx) {
+        if (lat) go(T{}, T{}, T{}); else go(N{}, T{}, T{});
+      } else {
+        if (lat) go(T{}, N{}, T{}); else go(N{}, N{}, T{});
+      }
+    } else if (jump.fx) {
+      if (lat) go(T{}, T{}, N{}); else go(N{}, T{}, N{});
     } else {
-      if (lat)
-        force<true, false>(nv, bs, st, mv, s, pc, p, body, counts, jump, out, begin, end);
-      else
-        force<false, false>(nv, bs, st, mv, s, pc, p, body, counts, jump, out, begin, end);
+      if (lat) go(T{}, N{}, N{}); else go(N{}, N{}, N{});
     }
   }
 
@@ -251,10 +278,16 @@ struct failure_body {
                                 const material_view<Real>& mv, const state_view<Real>& s,
                                 const pair_coeffs<Real>& pc, Real* p, std::size_t begin,
                                 std::size_t end) {
-    if (bs.slot_sepx)
-      pressure<true>(nv, bs, mv, s, pc, p, begin, end);
-    else
-      pressure<false>(nv, bs, mv, s, pc, p, begin, end);
+    if (nv.factor) {
+      if (bs.slot_sepx)
+        pressure<true, true>(nv, bs, mv, s, pc, p, begin, end);
+      else
+        pressure<false, true>(nv, bs, mv, s, pc, p, begin, end);
+    } else if (bs.slot_sepx) {
+      pressure<true, false>(nv, bs, mv, s, pc, p, begin, end);
+    } else {
+      pressure<false, false>(nv, bs, mv, s, pc, p, begin, end);
+    }
   }
 };
 

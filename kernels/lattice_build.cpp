@@ -310,8 +310,11 @@ lattice_sites lattice_points(const lattice_spec& s) {
 template <class Real>
 model<Real> build_lattice(const lattice_spec& s) {
   const lattice_sites ls = lattice_points(s);
-  return build_from_points<Real>(ls.points, ls.material, s.materials, s.D, s.re_over_D, s.period_x,
-                                 s.period_y, s.cell_over_D, s.lattice_layout, s.order);
+  model<Real> m = build_from_points<Real>(ls.points, ls.material, s.materials, s.D, s.re_over_D,
+                                          s.period_x, s.period_y, s.cell_over_D, s.lattice_layout,
+                                          s.order);
+  m.set_surface_correction(s.surface);
+  return m;
 }
 
 template model<float> build_lattice<float>(const lattice_spec&);

@@ -129,7 +129,13 @@ pair_coeffs<Real> model<Real>::coeffs() const {
 }
 template <class Real>
 neighbour_view<Real> model<Real>::neighbours_general() const {
-  return {stride, slots, nbr.data(), r0x.data(), r0y.data(), inv_r0.data()};
+  neighbour_view<Real> v{stride, slots, nbr.data(), r0x.data(), r0y.data(), inv_r0.data()};
+  if (!bond_factor.empty()) {
+    v.factor = bond_factor.data();
+    v.pfactor = press_factor.data();
+    v.pfactor_j = press_factor_j.data();
+  }
+  return v;
 }
 template <class Real>
 neighbour_view<Real> model<Real>::neighbours() const {
@@ -270,6 +276,115 @@ damping_view<Real> model<Real>::damping() {
   return d;
 }
 
+const char* to_string(surface_correction c) noexcept {
+  switch (c) {
+    case surface_correction::none: return "none";
+    case surface_correction::volume: return "volume";
+    case surface_correction::moment: return "moment";
+  }
+  return "?";
+}
+
+// The factors of surface_correction. n_i from the weights exactly as the
+// kernels compute them (max(re inv_r0 - 1, 0) in Real, 0 for a slot pointing
+// at its own particle), summed in double in slot order; a particle is bulk
+// when |n_i - n0| <= 1e-9 n0 (1e-5 in float, whose weights sum to n0 within
+// ~1e-6; a missing bond removes at least 0.7 %). Every factor of a bond
+// between two bulk particles is exactly 1; f_ij = f_ji bitwise (both ends
+// evaluate a symmetric expression of the same doubles).
+template <class Real>
+void model<Real>::set_surface_correction(surface_correction c) {
+  correction = c;
+  for (auto* a : {&bond_factor, &press_factor, &press_factor_j}) a->clear();
+  if (c == surface_correction::none || n == 0 || slots == 0) return;
+  const double tol = (sizeof(Real) == sizeof(float) ? 1e-5 : 1e-9) * n0;
+  const Real rr = Real(re);
+  auto w_of = [&](std::size_t off) {
+    const Real w0 = rr * inv_r0[off] - Real(1);
+    return double(w0 > Real(0) ? w0 : Real(0));
+  };
+  // per particle: n_i, and (moment) H_i = [hxx, hyy, hxy]
+  std::vector<double> ni(n, 0.0);
+  std::vector<std::array<double, 3>> H(n, {1.0, 1.0, 0.0});
+  for (std::size_t i = 0; i < n; ++i) {
+    double m4[5] = {0, 0, 0, 0, 0};  // sum w nx^4, nx^3 ny, nx^2 ny^2, nx ny^3, ny^4
+    for (int k = 0; k < slots; ++k) {
+      const std::size_t off = slot(k, i);
+      if (std::size_t(nbr[off]) == i) continue;
+      const double w = w_of(off);
+      ni[i] += w;
+      const double nx = double(r0x[off]) * double(inv_r0[off]), ny = double(r0y[off]) * double(inv_r0[off]);
+      m4[0] += w * nx * nx * nx * nx;
+      m4[1] += w * nx * nx * nx * ny;
+      m4[2] += w * nx * nx * ny * ny;
+      m4[3] += w * nx * ny * ny * ny;
+      m4[4] += w * ny * ny * ny * ny;
+    }
+    if (c != surface_correction::moment || std::abs(ni[i] - n0) <= tol) continue;
+    // sum_j w (hxx nx^2 + hyy ny^2 + 2 hxy nx ny) (nx^2, ny^2, nx ny) = (n0/2, n0/2, 0)
+    const double A[3][3] = {{m4[0], m4[2], 2 * m4[1]}, {m4[2], m4[4], 2 * m4[3]}, {m4[1], m4[3], 2 * m4[2]}};
+    const double b[3] = {n0 / dim, n0 / dim, 0};
+    const double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
+                       A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
+                       A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+    double scale = 0;
+    for (auto& row : A)
+      for (double v : row) scale = std::max(scale, std::abs(v));
+    if (!(std::abs(det) > 1e-9 * scale * scale * scale)) {
+      // a degenerate neighbourhood (a line of particles): the scalar n0 / n_i
+      const double g = ni[i] > 0 ? n0 / ni[i] : 1.0;
+      H[i] = {g, g, 0.0};
+      continue;
+    }
+    std::array<double, 3> x{};
+    for (int col = 0; col < 3; ++col) {  // Cramer's rule
+      double M[3][3];
+      for (int r = 0; r < 3; ++r)
+        for (int q = 0; q < 3; ++q) M[r][q] = q == col ? b[r] : A[r][q];
+      x[std::size_t(col)] = (M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) -
+                             M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
+                             M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0])) / det;
+    }
+    H[i] = x;
+  }
+  std::vector<char> bulk(n);
+  for (std::size_t i = 0; i < n; ++i) bulk[i] = std::abs(ni[i] - n0) <= tol;
+  for (auto* a : {&bond_factor, &press_factor, &press_factor_j}) a->assign(nbr.size(), Real(1));
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < slots; ++k) {
+      const std::size_t off = slot(k, i);
+      const std::size_t j = std::size_t(nbr[off]);
+      if (j == i || j >= n || (bulk[i] && bulk[j])) continue;
+      if (c == surface_correction::volume) {
+        const Real f = Real(2 * n0 / (ni[i] + ni[j]));
+        bond_factor[off] = press_factor[off] = press_factor_j[off] = f;
+      } else {
+        const double nx = double(r0x[off]) * double(inv_r0[off]), ny = double(r0y[off]) * double(inv_r0[off]);
+        // n H n is even in n: j's end (direction -n) gives the same form
+        auto quad = [&](const std::array<double, 3>& h) {
+          return bulk[&h - H.data()] ? 1.0 : h[0] * nx * nx + h[1] * ny * ny + 2 * h[2] * nx * ny;
+        };
+        const double ai = quad(H[i]), aj = quad(H[j]);
+        press_factor[off] = Real(ai);
+        press_factor_j[off] = Real(aj);
+        bond_factor[off] = Real(0.5 * (ai + aj));  // not bitwise symmetric yet: see below
+      }
+    }
+  if (c == surface_correction::moment) {
+    // f_ij = (a_ij + a_ji) / 2 from the two a as stored in i's slot; j's slot
+    // holds the same two values swapped (n H n is even in n), and the sum
+    // commutes: f_ij = f_ji bitwise. (Fitting f itself so that every
+    // particle's pair moment sum_j f w n n^T is exactly the bulk one, a
+    // coupled system solved by Jacobi sweeps, measured worse: Rayleigh
+    // -3.7 % instead of -0.5 % at 20 ppw, nu 0.25.)
+    for (std::size_t i = 0; i < n; ++i)
+      for (int k = 0; k < slots; ++k) {
+        const std::size_t off = slot(k, i);
+        bond_factor[off] = Real(0.5 * (double(press_factor[off]) + double(press_factor_j[off])));
+      }
+  }
+}
+
 template <class Real>
 void model<Real>::reorder(std::span<const std::int32_t> perm) {
   if (perm.size() != n) throw std::invalid_argument("reorder: permutation has the wrong size");
@@ -297,6 +412,8 @@ void model<Real>::reorder(const particle_permutation& P) {
   // neighbour rows move with their particle; indices are renamed
   P.blocked_indices(nbr, slots);
   for (auto* a : {&r0x, &r0y, &inv_r0}) P.blocked(*a, slots);
+  if (!bond_factor.empty())
+    for (auto* a : {&bond_factor, &press_factor, &press_factor_j}) P.blocked(*a, slots);
   for (std::size_t k = 0; k < n; ++k) index_of_id[std::size_t(id[k])] = std::int32_t(k);
   compute_runs();
 }
@@ -397,6 +514,10 @@ model<To> convert(const model<From>& a) {
   cv(a.lat_r0x, b.lat_r0x);
   cv(a.lat_r0y, b.lat_r0y);
   cv(a.lat_inv_r0, b.lat_inv_r0);
+  b.correction = a.correction;
+  cv(a.bond_factor, b.bond_factor);
+  cv(a.press_factor, b.press_factor);
+  cv(a.press_factor_j, b.press_factor_j);
   return b;
 }
 

@@ -78,6 +78,9 @@ scene_body<Real> build_scene_body(const scene& sc) {
   }
   out.m = build_from_points<Real>(ls.points, ls.material, mats, s.D, s.re_over_D, 0, 0, 0, true,
                                  s.order);
+  // the surface correction's factors from the reference configuration (the
+  // table included: its bonds to the body are bonds like any other)
+  out.m.set_surface_correction(s.surface);
   // identities are the points' order: the table's are >= body_particles
   for (std::size_t i = 0; i < out.m.n; ++i)
     if (std::size_t(out.m.id[i]) >= out.body_particles) {

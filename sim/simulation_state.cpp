@@ -101,6 +101,7 @@ void io_scene(state_archive& a, scene& sc) {
   a.pod(l.order);
   a.pod(l.cell_over_D);
   a.flag(l.lattice_layout);
+  a.pod(l.surface);
   a.str(sc.precision);
   a.pod(sc.f1_hz);
   a.pod(sc.f2_hz);
@@ -210,7 +211,8 @@ namespace {
 // The header: magic, version, a byte-order mark, the payload's size and its
 // 64-bit FNV-1a hash.
 constexpr char magic[8] = {'M', 'P', 'S', 'Q', 'S', 'A', 'V', 'E'};
-constexpr std::uint32_t format_version = 3;  // 2: receiver radius and filter; 3: rayleigh.form
+constexpr std::uint32_t format_version = 4;  // 2: receiver radius and filter; 3: rayleigh.form;
+                                             // 4: lattice.surface_correction
 constexpr std::uint32_t byte_order = 0x01020304;
 constexpr std::size_t header_bytes = 32;
 

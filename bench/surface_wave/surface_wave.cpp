@@ -20,6 +20,7 @@
 // arrival-time differences (the Rayleigh pulse speed) and compares it with
 // the exact Rayleigh speed.
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -42,6 +43,7 @@ int main(int argc, char** argv) {
   double D = 2, angle = 0, re = 2.1, duration = 0.9;
   unsigned threads = 2;
   std::string out;
+  surface_correction sc = surface_correction::none;
   for (int a = 1; a < argc; ++a) {
     const std::string s = argv[a];
     auto next = [&]() -> std::string {
@@ -54,8 +56,15 @@ int main(int argc, char** argv) {
     else if (s == "--threads") threads = unsigned(std::stoul(next()));
     else if (s == "--duration") duration = std::stod(next());
     else if (s == "--out") out = next();
+    else if (s == "--surface") {
+      const std::string v = next();
+      if (v == "none") sc = surface_correction::none;
+      else if (v == "volume") sc = surface_correction::volume;
+      else if (v == "moment") sc = surface_correction::moment;
+      else throw std::invalid_argument("--surface: expected none, volume or moment, got " + v);
+    }
     else {
-      std::fprintf(stderr, "usage: %s --D D --angle 0|45 [--re 2.1] [--threads N] [--duration s] [--out FILE.csv]\n",
+      std::fprintf(stderr, "usage: %s --D D --angle 0|45 [--re 2.1] [--threads N] [--duration s] [--surface none|volume|moment] [--out FILE.csv]\n",
                    argv[0]);
       return 2;
     }
@@ -86,7 +95,11 @@ int main(int argc, char** argv) {
   for (auto& v : spec.domain.vertices) v.x += sx, v.y += sy;
   const point2 Os{O.x + sx, O.y + sy};
   spec.materials = {material::from_engineering("soft ground", 20, 720, 0.40)};
+  spec.surface = sc;
+  const auto tb = std::chrono::steady_clock::now();
   model<double> m = build_lattice<double>(spec);
+  const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tb).count();
+  std::fprintf(stderr, "build (surface %s): %zu particles, %.3f s\n", to_string(sc), m.n, build_s);
   tbb_executor ex(threads);
   const dt_estimate est = estimate_stable_dt(m, {}, &ex);
   const double dt = 0.9 * est.dt_limit;

@@ -85,6 +85,36 @@ struct region {
 ///           batch are gathered; a cache-friendly order for gathers).
 enum class particle_order { rows, morton };
 
+/// Correction of the stiffness of the bonds near a free surface (scene key
+/// lattice.surface_correction): factors per bond slot fixed at set-up from
+/// the reference configuration (model::set_surface_correction), all exactly
+/// 1 where both ends have a full neighbourhood (n_i = n0), so the bulk keeps
+/// its bits. Per slot (i, j): the pair factor f_ij = f_ji (K_ij uses
+/// f_ij w_ij, Eqs. 8, 9) and the pressure factors a_ij of i's end (p_i sums
+/// a_ij w_ij c_ij / |r0|, Eq. 13) and a_ji (the pressure force
+/// (a_ij p_i + a_ji p_j) w_ij r_ij / |r_ij|^2, Eq. 12: the gradient of the
+/// pressure energy, equal and opposite):
+///   none    no factors: the seed's method, no special treatment (the
+///           missing neighbours lower the stiffness near a surface);
+///   volume  the volume method of peridynamics (Le and Bobaru 2018) with the
+///           MPS number density as the neighbourhood "volume":
+///           f = a = 2 n0 / (n_i + n_j), n_i = sum_j w_ij (reference);
+///   moment  the moment fit: per particle the symmetric 2x2 tensor H_i with
+///           sum_j w_ij (n H_i n) n n^T = (n0 / d) I (n = r0 / |r0|; the
+///           bulk moment; H = I in the bulk), a_ij = n H_i n, f_ij =
+///           (a_ij + a_ji) / 2. Any homogeneous strain then gives the bulk
+///           pressure -lambda tr(eps) at every particle, exactly, and
+///           (to the difference of the two ends' H) the bulk pair stress
+///           2 mu eps.
+/// Failure (Eqs. 31-37) compares the bond's stresses with the strength:
+/// sigma^n uses the corrected p (a better estimate of the continuum
+/// pressure) and the unscaled bond term 2 mu c / |r0|, tau is unscaled, c and
+/// phi are the material's: the factors change the stiffness, not the
+/// strength.
+enum class surface_correction { none, volume, moment };
+/// "none", "volume", "moment"
+const char* to_string(surface_correction c) noexcept;
+
 struct lattice_spec {
   double D = 1;            ///< lattice spacing = particle diameter (m)
   double re_over_D = 2.1;  ///< influence radius re / D (2.1: 12 neighbours, 3.1: 28)
@@ -107,6 +137,8 @@ struct lattice_spec {
   /// Use the lattice layout of the neighbour table when every bond is a
   /// lattice vector (see neighbour_view): a quarter of the bytes per slot.
   bool lattice_layout = true;
+  /// The surface correction of the bond stiffness (surface_correction).
+  surface_correction surface = surface_correction::none;
 };
 
 /// Lattice constant n0 (Eq. 11): sum of w over the neighbours of an interior
@@ -226,6 +258,19 @@ class model {
 
   bool lattice_layout = false;
   avector<Real> lat_r0x, lat_r0y, lat_inv_r0;
+
+  /// Per-slot factors of the surface correction (neighbour_view::factor,
+  /// pfactor, pfactor_j: f_ij, a_ij, a_ji; the blocked layout of nbr,
+  /// permuted with it); empty: none (the kernels then run without them,
+  /// bitwise the uncorrected model).
+  surface_correction correction = surface_correction::none;
+  avector<Real> bond_factor, press_factor, press_factor_j;
+  /// Computes bond_factor from the reference configuration (the current
+  /// bonds' r0 and weights, any layout, order, re, material) for the
+  /// correction c (surface_correction); none clears it. Call before any
+  /// bond_state is made from the model (the failure state folds the factor
+  /// into its weights).
+  void set_surface_correction(surface_correction c);
 
   /// see neighbour_view::runs; kept for any order (rebuilt by reorder)
   avector<std::int32_t> runs;

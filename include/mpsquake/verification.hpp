@@ -83,6 +83,7 @@ struct rayleigh_options {
   double depth_wavelengths = 3;     ///< block depth / wavelength
   int fixed_rows = 0;               ///< bottom rows fixed (0: ceil(re / D))
   double amplitude = 1e-6;          ///< scale of the mode field, in units of D
+  surface_correction surface = surface_correction::none;  ///< lattice_spec::surface
   isa kernels = best_isa();
 };
 
@@ -120,6 +121,7 @@ struct cantilever_options {
   double dt_factor = 0.9;
   int periods = 3;                 ///< periods run (about)
   double amplitude = 1e-6;         ///< initial tip deflection / H
+  surface_correction surface = surface_correction::none;  ///< lattice_spec::surface
   isa kernels = best_isa();
 };
 

@@ -63,6 +63,17 @@ struct neighbour_view {
   /// neighbours j0, j0+1, ... in slot k (then loaded contiguously instead of
   /// gathered), else -1. Never set for a slot pointing at its own group.
   const std::int32_t* runs = nullptr;
+  /// Optional per-slot factors of the surface correction (blocked layout,
+  /// at(k, i); model::bond_factor, ...), all three or none (nullptr: no
+  /// correction), 1 in the bulk:
+  ///   factor     f_ij = f_ji, the pair term's: K_ij uses f_ij w_ij (Eqs. 8, 9);
+  ///   pfactor    a_ij, i's share of the pressure: p_i sums a_ij w_ij c_ij / |r0| (Eq. 13);
+  ///   pfactor_j  a_ji (j's own a for this bond): the pressure force uses
+  ///              (a_ij p_i + a_ji p_j) w_ij r_ij / |r_ij|^2 (Eq. 12), the
+  ///              gradient of the pressure energy sum_i V lambda_i s_i^2 / 2.
+  const Real* factor = nullptr;
+  const Real* pfactor = nullptr;
+  const Real* pfactor_j = nullptr;
   /// Where slot k of particle i lives: slot_index(slots, k, i), the blocked
   /// layout. j and every per-slot array read with this view (r0x, r0y,
   /// inv_r0, a failure scene's bond state) follow it.

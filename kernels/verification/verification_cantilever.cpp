@@ -43,6 +43,7 @@ cantilever_measurement measure_cantilever(const material& mat, const cantilever_
   s.re_over_D = o.re_over_D;
   s.domain = polygon::rectangle(-o.clamp_columns * D, 0, L, H);
   s.materials = {mat};
+  s.surface = o.surface;
   model<Real> m = build_lattice<Real>(s);
   const double A = o.amplitude * H;
   const double wL = eb_mode(1)[0];

@@ -41,6 +41,7 @@ rayleigh_measurement measure_rayleigh_wave(const material& mat, int ppw, const m
   s.re_over_D = o.re_over_D;
   s.domain = polygon::rectangle(0, 0, nx * D, depth);
   s.materials = {mat};
+  s.surface = o.surface;
   s.period_x = nx * D;
   model<Real> m = build_lattice<Real>(s);
   const double A = o.amplitude * D;

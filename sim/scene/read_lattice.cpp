@@ -1,5 +1,6 @@
 // sim/scene/read_lattice.cpp: the [lattice] table (docs/scene-files.md,
-// "[lattice]"): spacing D, shift, influence radius, precision, order.
+// "[lattice]"): spacing D, shift, influence radius, precision, order,
+// surface correction.
 #include <cmath>
 
 #include "sections.hpp"
@@ -10,7 +11,7 @@ table_in read_lattice(const table_in& root, scene& sc) {
   const ctx& c = root.context();
   lattice_spec& s = sc.lattice;
   table_in lat(c, root.table("lattice", "a [lattice] table"), "lattice", "[lattice]",
-               {"D", "re_over_D", "precision", "offset_m", "order"});
+               {"D", "re_over_D", "precision", "offset_m", "order", "surface_correction"});
   s.D = lat.number("D", "a lattice spacing (number, m)");
   if (!(s.D > 0)) lat.bad("D", "a lattice spacing D > 0 m", num(s.D));
   if (const toml::node* on = lat.find("offset_m")) {
@@ -37,6 +38,20 @@ table_in read_lattice(const table_in& root, scene& sc) {
     lat.bad("order", "\"rows\" or \"morton\"",
             in_quotes(order) + suggestion(order, {"rows", "morton"}));
   s.order = order == "rows" ? particle_order::rows : particle_order::morton;
+  const std::string sc_name =
+      lat.opt_string("surface_correction", "\"none\", \"volume\" or \"moment\" (string)")
+          .value_or("none");
+  if (sc_name == "none")
+    s.surface = surface_correction::none;
+  else if (sc_name == "volume")
+    s.surface = surface_correction::volume;
+  else if (sc_name == "moment")
+    s.surface = surface_correction::moment;
+  else
+    lat.bad("surface_correction",
+            "\"none\" (the seed's free surface), \"volume\" (factor 2 n0 / (n_i + n_j)) or "
+            "\"moment\" (factors fitted to the bulk moment of the neighbourhood)",
+            in_quotes(sc_name) + suggestion(sc_name, {"none", "volume", "moment"}));
   return lat;
 }
 

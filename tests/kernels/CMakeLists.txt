@@ -9,7 +9,8 @@
 #   order         rows and Morton order (and no run table) give bitwise the same state
 #   damping       Rayleigh damping: twins, modal decay ratio, damped stable step
 #   bond_damping  the bond form: twins, symmetric PSD, energy, uniform h, stable step, threads
+#   surface       surface correction: factors, homogeneous dilatation, failure kernels with factors
 foreach(_t simd_twins invariants patch conservation determinism stability model order damping
-    bond_damping)
+    bond_damping surface)
   mpsquake_add_test(NAME kernels_${_t} LABELS unit SOURCES test_${_t}.cpp TIMEOUT 300)
 endforeach()

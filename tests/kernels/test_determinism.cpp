@@ -57,8 +57,11 @@ std::uint64_t run(const model<Real>& base, const dt_estimate& est, double dt, ex
 }
 
 template <class Real>
-void determinism() {
-  model<Real> base = build_lattice<Real>(big_spec());
+std::uint64_t determinism(surface_correction sc = surface_correction::none) {
+  lattice_spec spec = big_spec();
+  spec.surface = sc;
+  model<Real> base = build_lattice<Real>(spec);
+  REQUIRE(base.bond_factor.empty() == (sc == surface_correction::none));
   REQUIRE(base.n > 4500);
   REQUIRE(base.n < 6000);
   std::mt19937_64 rng(424242);
@@ -78,8 +81,8 @@ void determinism() {
   opt.kernels = best_isa();
   opt.grain = 1024;
   const std::uint64_t ref = run(base, est, dt, serial, opt);
-  std::printf("%s: %zu particles, %zu steps, isa %s: reference hash %016llx\n",
-              sizeof(Real) == 8 ? "double" : "float", base.n, n_steps,
+  std::printf("%s, surface_correction %s: %zu particles, %zu steps, isa %s: reference hash %016llx\n",
+              sizeof(Real) == 8 ? "double" : "float", to_string(sc), base.n, n_steps,
               std::string(isa_name(opt.kernels)).c_str(), (unsigned long long)ref);
   CHECK(ref != h0);  // the state has evolved
 
@@ -133,6 +136,7 @@ void determinism() {
     og.kernels = k;
     expect(("isa " + std::string(isa_name(k))).c_str(), run(base, est, dt, serial, og));
   }
+  return ref;
 }
 
 }  // namespace
@@ -158,4 +162,15 @@ TEMPLATE_TEST_CASE("state hash independent of executor, threads, grain, order an
     CHECK(ids.size() == 4);
   }
   determinism<TestType>();
+}
+
+// The same with the surface correction's factors (lattice.surface_correction
+// = "moment"): they follow the random re-sorts, and the state differs from the
+// uncorrected one (the factors are used).
+TEMPLATE_TEST_CASE("state hash with surface factors independent of executor, threads, order and isa",
+                   "[determinism][surface]", float, double) {
+  tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 4);
+  const std::uint64_t corrected = determinism<TestType>(surface_correction::moment);
+  // the same initial state without the factors ends elsewhere
+  CHECK(corrected != determinism<TestType>(surface_correction::none));
 }

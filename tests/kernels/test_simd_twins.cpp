@@ -75,9 +75,21 @@ void report(const char* kernel, const char* field, std::string_view nm, double r
               s.max_rel);
 }
 
+// With sc = volume the model carries surface factors (neighbour_view::factor,
+// != 1 on the skin) and every kernel multiplies its weights by them.
 template <class Real>
-void twins_for(double re, layout lay) {
-  model<Real> m = build_lattice<Real>(irregular_spec(re));
+std::size_t corrected_slots(const model<Real>& m) {
+  std::size_t c = 0;
+  for (Real f : m.bond_factor) c += f != Real(1);
+  return c;
+}
+
+template <class Real>
+void twins_for(double re, layout lay, surface_correction sc = surface_correction::none) {
+  lattice_spec spec = irregular_spec(re);
+  spec.surface = sc;
+  model<Real> m = build_lattice<Real>(spec);
+  if (sc != surface_correction::none) REQUIRE(corrected_slots(m) > m.n / 2);
   REQUIRE(m.n % max_lanes != 0);  // padding particles are exercised
   REQUIRE(m.materials.size() == 2);
   std::mt19937_64 rng(2024 + unsigned(re * 10));
@@ -266,8 +278,11 @@ void twins_for(double re, layout lay) {
 // order, boundaries multiples of 16) and compares bitwise with one full-range
 // call; also checks that a sub-range writes nothing outside itself.
 template <class Real>
-void ranges_for(double re, layout lay) {
-  model<Real> m = build_lattice<Real>(irregular_spec(re));
+void ranges_for(double re, layout lay, surface_correction sc = surface_correction::none) {
+  lattice_spec spec = irregular_spec(re);
+  spec.surface = sc;
+  model<Real> m = build_lattice<Real>(spec);
+  if (sc != surface_correction::none) REQUIRE(corrected_slots(m) > m.n / 2);
   std::mt19937_64 rng(77 + unsigned(re * 10));
   state_opts o;
   o.large_fraction = 0.3;
@@ -395,10 +410,19 @@ TEMPLATE_TEST_CASE("SIMD kernels equal the scalar twin", "[twins]", float, doubl
   }
 }
 
+TEMPLATE_TEST_CASE("SIMD kernels equal the scalar twin with surface factors",
+                   "[twins][surface]", float, double) {
+  for (layout l : {layout::model_default, layout::general}) {
+    twins_for<TestType>(2.1, l, surface_correction::moment);
+    twins_for<TestType>(3.1, l, surface_correction::moment);
+  }
+}
+
 TEMPLATE_TEST_CASE("partial ranges equal the full range", "[twins][ranges]", float, double) {
   for (layout l : {layout::model_default, layout::general}) {
     ranges_for<TestType>(2.1, l);
     ranges_for<TestType>(3.1, l);
+    ranges_for<TestType>(2.1, l, surface_correction::moment);
   }
 }
 

@@ -9,6 +9,8 @@ mpsquake_add_test(NAME verification_dispersion LABELS verification
 if(TARGET mpsquake_exact)
   mpsquake_add_test(NAME verification_rayleigh LABELS verification
                     SOURCES test_rayleigh.cpp TIMEOUT 120)
+  mpsquake_add_test(NAME verification_surface_correction LABELS verification
+                    SOURCES test_surface_correction.cpp TIMEOUT 300)
   mpsquake_add_test(NAME verification_cantilever LABELS verification long
                     SOURCES test_cantilever.cpp TIMEOUT 300)
   mpsquake_add_test(NAME verification_cantilever_re31 LABELS verification long

@@ -23,7 +23,8 @@ struct cantilever_result {
   double seconds = 0;
 };
 
-inline cantilever_result cantilever(double nu, int H, double re) {
+inline cantilever_result cantilever(double nu, int H, double re,
+                                    mpsquake::surface_correction sc = mpsquake::surface_correction::none) {
   using namespace mpsquake;
   tbb_executor ex(2);
   const material mat = material::from_engineering("ground", 20, 720, nu);
@@ -32,6 +33,7 @@ inline cantilever_result cantilever(double nu, int H, double re) {
   o.re_over_D = re;
   o.depth_particles = H;
   o.length_over_depth = 10;
+  o.surface = sc;
   const auto t0 = std::chrono::steady_clock::now();
   const cantilever_measurement r = measure_cantilever<double>(mat, o, ex);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -41,10 +43,10 @@ inline cantilever_result cantilever(double nu, int H, double re) {
   const double wt = exact::timoshenko_cantilever_omega(1, r.length, r.depth, Ep, mat.mu, mat.rho, kappa);
   const double w56 = exact::timoshenko_cantilever_omega(1, r.length, r.depth, Ep, mat.mu, mat.rho, 5.0 / 6);
   const double web = exact::euler_bernoulli_cantilever_omega(1, r.length, r.depth, Ep, mat.rho);
-  std::printf("cantilever re %.1f D nu %.2f H %2d D L %3.0f D: omega %.6f rad/s, Timoshenko (Cowper "
+  std::printf("cantilever re %.1f D nu %.2f H %2d D L %3.0f D surface %s: omega %.6f rad/s, Timoshenko (Cowper "
               "kappa %.4f) %.6f, error %+.3f %% (kappa 5/6: %+.3f %%, Euler-Bernoulli: %+.3f %%), "
               "%zu crossings, %zu steps, %zu particles, %.1f s\n",
-              re, nu, H, r.length / o.D, r.omega, kappa, wt, 100 * (r.omega / wt - 1),
+              re, nu, H, r.length / o.D, to_string(sc), r.omega, kappa, wt, 100 * (r.omega / wt - 1),
               100 * (r.omega / w56 - 1), 100 * (r.omega / web - 1), r.crossings, r.steps, r.particles,
               secs);
   return {r.omega / wt - 1, secs};
