@@ -131,8 +131,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   const material& mt = spec.materials[0];
-  std::fprintf(f, "# surface_wave D=%g angle=%g re=%g particles=%zu dt=%.9g vs=%.9g vp=%.9g nu=%.6f sigma=%g\n",
-               D, angle, re, m.particles(), dt, mt.vs(), mt.vp(), mt.poisson(), sigma);
+  std::fprintf(f, "# surface_wave D=%g angle=%g re=%g surface=%s particles=%zu dt=%.9g vs=%.9g vp=%.9g nu=%.6f sigma=%g\n",
+               D, angle, re, to_string(sc), m.particles(), dt, mt.vs(), mt.vp(), mt.poisson(), sigma);
   for (std::size_t r = 0; r < rec.size(); ++r) {
     const double ds = (m.x0[rec[r]] - Os.x) * t.x + (m.y0[rec[r]] - Os.y) * t.y;
     const double dn = (m.x0[rec[r]] - Os.x) * nin.x + (m.y0[rec[r]] - Os.y) * nin.y;
@@ -143,16 +143,23 @@ int main(int argc, char** argv) {
   std::fprintf(f, "\n");
   elastic_solver<double> sol(m, dt, est, ex);
   const auto nsteps = std::size_t(std::ceil(duration / dt));
+  double step_s = 0;  // the solver's steps alone (the records' writing aside)
   for (std::size_t k = 0; k <= nsteps; ++k) {
     const auto st = m.state();
     std::fprintf(f, "%.9g", double(k) * dt);
     for (std::size_t i : rec)
       std::fprintf(f, ",%.9e,%.9e", st.ux[i] * nin.x + st.uy[i] * nin.y, st.ux[i] * t.x + st.uy[i] * t.y);
     std::fprintf(f, "\n");
-    if (k < nsteps) sol.step();
+    if (k < nsteps) {
+      const auto t0 = std::chrono::steady_clock::now();
+      sol.step();
+      step_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
   }
   std::fclose(f);
-  std::printf("D = %g, angle %g: %zu particles, dt %.4g s, %zu steps -> %s\n", D, angle, m.particles(), dt,
-              nsteps, out.c_str());
+  std::printf("D = %g, angle %g, surface %s: %zu particles, dt %.6g s, %zu steps, build %.3f s, "
+              "steps %.3f s = %.3f ns per particle-step -> %s\n",
+              D, angle, to_string(sc), m.particles(), dt, nsteps, build_s, step_s,
+              1e9 * step_s / (double(nsteps) * double(m.particles())), out.c_str());
   return 0;
 }

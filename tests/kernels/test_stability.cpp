@@ -137,6 +137,29 @@ TEST_CASE("(a) estimate_stable_dt against the empirical stability limit", "[stab
       }
 }
 
+// The stable step sees the surface correction's factors (the estimate runs
+// the kernels on the model's neighbour view, factors included): against the
+// empirical limit of the corrected free square, and the factors change it.
+TEST_CASE("(a) estimate_stable_dt with surface factors", "[stability][surface]") {
+  for (double nu : {0.25, 0.49})
+    for (surface_correction sc : {surface_correction::volume, surface_correction::moment}) {
+      lattice_spec s = rectangle_spec(10, 10, 2.1, 1.0, material::from_engineering("m", 20, 100, nu));
+      s.surface = sc;
+      model<double> base = build_lattice<double>(s);
+      REQUIRE(!base.bond_factor.empty());
+      perturb(base, 99);
+      const bisection b = find_limit(base);
+      model<double> plain = square(10, 2.1, nu, false);
+      const double dt_plain = estimate_stable_dt(plain).dt_limit;
+      std::printf("  free 10x10 %s nu %.2f: dt_limit %.6e, empirical %.6e, ratio %.4f (none: %.6e)\n",
+                  to_string(sc), nu, b.est.dt_limit, b.emp, b.ratio, dt_plain);
+      INFO(to_string(sc) << " nu " << nu << ": " << b.est.report() << "; empirical " << b.emp);
+      CHECK(b.ratio >= 0.97);
+      CHECK(b.ratio <= 1.0);
+      CHECK(b.est.dt_limit != dt_plain);
+    }
+}
+
 TEST_CASE("(a) 0.95 x dt_limit runs 10^5 steps bounded", "[stability][run]") {
   struct cfg {
     double nu, re;
