@@ -234,10 +234,16 @@ TEST_CASE("free vibrating body: energy bounded, no drift", "[conservation][long]
 
 // E(u + h y) - E(u - h y) / (2 h) = -f . y (with f from the kernels), at a
 // small random strain where the pressure term is conservative to O(strain).
+// With the surface correction's factors too (the pressure force's
+// a_ij p_i + a_ji p_j is the gradient of the pressure energy with a_ij in p_i,
+// the pair term's f_ij w that of the bond energy).
 TEST_CASE("total_energy is the potential of the restoring force", "[conservation][energy]") {
+  for (surface_correction sc : {surface_correction::none, surface_correction::moment, surface_correction::volume})
   for (double nu : {0.3, -0.3}) {
     lattice_spec s = rectangle_spec(10, 9, 2.1, 1.0, material::from_engineering("m", 20, 100, nu));
+    s.surface = sc;
     model<double> m = build_lattice<double>(s);
+    REQUIRE(m.bond_factor.empty() == (sc == surface_correction::none));
     std::mt19937_64 rng(7);
     state_opts o;
     o.du = 1e-6;
@@ -271,8 +277,8 @@ TEST_CASE("total_energy is the potential of the restoring force", "[conservation
       const double dE = (ep.total() - em.total()) / (2 * h);
       INFO("Poisson " << nu << ": dE/dh = " << dE << ", -f.y = " << -work << " (pressure energy "
                       << ep.pressure << ", bond energy " << ep.bond << ")");
-      std::printf("  Poisson %+.1f trial %d: dE/dh = %.6e, -f.y = %.6e, rel. diff %.2e\n", nu, trial,
-                  dE, -work, std::abs(dE + work) / wscale);
+      std::printf("  surface %s Poisson %+.1f trial %d: dE/dh = %.6e, -f.y = %.6e, rel. diff %.2e\n",
+                  to_string(sc), nu, trial, dE, -work, std::abs(dE + work) / wscale);
       CHECK(std::abs(dE + work) <= 1e-4 * wscale);
     }
   }
