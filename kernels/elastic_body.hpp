@@ -138,17 +138,44 @@ struct elastic_body {
       return pi + pj;
   }
 
-  // Runs fn(L, F) with the layout (lattice or general) and the surface
-  // factor (present or not) as compile-time constants: chosen once per call.
+  // Runs fn(L, F, b, e) with the layout (lattice or general) and the surface
+  // factors (used or not) as compile-time constants, chosen once per call.
+  // With factors, the range is cut at the groups of max_lanes particles
+  // where neighbour_view::skin changes: groups whose factors are all 1 run
+  // the uncorrected body (the same bits: w 1 = w, p_i 1 + p_j 1 = p_i + p_j),
+  // the skin's the corrected one. Any partition of the range gives bitwise
+  // the same result (the kernels write only their own particles).
   template <class Fn>
-  MPSQUAKE_ALWAYS_INLINE static void by_layout(const neighbour_view<Real>& nv, Fn&& fn) {
+  MPSQUAKE_ALWAYS_INLINE static void by_layout(const neighbour_view<Real>& nv, std::size_t begin,
+                                               std::size_t end, Fn&& fn) {
     using T = std::true_type;
     using N = std::false_type;
-    if (nv.lattice_r0x) {
-      if (nv.factor) fn(T{}, T{}); else fn(T{}, N{});
-    } else {
-      if (nv.factor) fn(N{}, T{}); else fn(N{}, N{});
-    }
+    auto run = [&](auto L) {
+      if (!nv.factor) {
+        fn(L, N{}, begin, end);
+        return;
+      }
+      if (!nv.skin) {
+        fn(L, T{}, begin, end);
+        return;
+      }
+      std::size_t b = begin;
+      while (b < end) {
+        const bool sk = nv.skin[b / max_lanes] != 0;
+        std::size_t e = (b / max_lanes + 1) * max_lanes;
+        while (e < end && (nv.skin[e / max_lanes] != 0) == sk) e += max_lanes;
+        e = e < end ? e : end;
+        if (sk)
+          fn(L, T{}, b, e);
+        else
+          fn(L, N{}, b, e);
+        b = e;
+      }
+    };
+    if (nv.lattice_r0x)
+      run(T{});
+    else
+      run(N{});
   }
 
   // the kinematics of slot k, b located (locate) with b.j0 >= 0 iff Run
@@ -349,12 +376,16 @@ struct elastic_body {
   static void pressure(const neighbour_view<Real>& nv, const material_view<Real>& mv,
                        const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
                        std::size_t b, std::size_t e) {
-    by_layout(nv, [&](auto L, auto F) { pressure_t<L.value, F.value>(nv, mv, s, pc, p, b, e); });
+    by_layout(nv, b, e, [&](auto L, auto F, std::size_t b0, std::size_t e0) {
+      pressure_t<L.value, F.value>(nv, mv, s, pc, p, b0, e0);
+    });
   }
   static void force(const neighbour_view<Real>& nv, const material_view<Real>& mv,
                     const state_view<Real>& s, const pair_coeffs<Real>& pc, const Real* p,
                     const force_view<Real>& out, std::size_t b, std::size_t e) {
-    by_layout(nv, [&](auto L, auto F) { force_t<L.value, F.value>(nv, mv, s, pc, p, out, b, e); });
+    by_layout(nv, b, e, [&](auto L, auto F, std::size_t b0, std::size_t e0) {
+      force_t<L.value, F.value>(nv, mv, s, pc, p, out, b0, e0);
+    });
   }
 
   // ---- the solver's two-pass split (kernels.hpp: bond_pass and
@@ -482,7 +513,9 @@ struct elastic_body {
   static void bond(const neighbour_view<Real>& nv, const material_view<Real>& mv,
                    const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
                    const force_view<Real>& f, std::size_t b, std::size_t e) {
-    by_layout(nv, [&](auto L, auto F) { bond_t<L.value, F.value>(nv, mv, s, pc, p, f, b, e); });
+    by_layout(nv, b, e, [&](auto L, auto F, std::size_t b0, std::size_t e0) {
+      bond_t<L.value, F.value>(nv, mv, s, pc, p, f, b0, e0);
+    });
   }
   static void pressure_integrate(const neighbour_view<Real>& nv, const material_view<Real>& mv,
                                  const state_view<Real>& s, const pair_coeffs<Real>& pc,
@@ -490,8 +523,8 @@ struct elastic_body {
                                  const velocity_view<Real>& v, const state_out<Real>& o,
                                  const step_params<Real>& sp, const force_view<Real>& store,
                                  std::size_t b, std::size_t e) {
-    by_layout(nv, [&](auto L, auto F) {
-      pressure_integrate_t<L.value, F.value, false>(nv, mv, s, pc, p, f, {}, v, o, sp, store, b, e);
+    by_layout(nv, b, e, [&](auto L, auto F, std::size_t b0, std::size_t e0) {
+      pressure_integrate_t<L.value, F.value, false>(nv, mv, s, pc, p, f, {}, v, o, sp, store, b0, e0);
     });
   }
   static void pressure_integrate_damped(const neighbour_view<Real>& nv,
@@ -501,8 +534,8 @@ struct elastic_body {
                                         const velocity_view<Real>& v, const state_out<Real>& o,
                                         const step_params<Real>& sp, std::size_t b,
                                         std::size_t e) {
-    by_layout(nv, [&](auto L, auto F) {
-      pressure_integrate_t<L.value, F.value, true>(nv, mv, s, pc, p, f, d, v, o, sp, {}, b, e);
+    by_layout(nv, b, e, [&](auto L, auto F, std::size_t b0, std::size_t e0) {
+      pressure_integrate_t<L.value, F.value, true>(nv, mv, s, pc, p, f, d, v, o, sp, {}, b0, e0);
     });
   }
 
@@ -510,7 +543,9 @@ struct elastic_body {
                           const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
                           const force_view<Real>& f, const damping_view<Real>& d, std::size_t b,
                           std::size_t e) {
-    by_layout(nv, [&](auto L, auto F) { bond_t<L.value, F.value, true>(nv, mv, s, pc, p, f, b, e, d); });
+    by_layout(nv, b, e, [&](auto L, auto F, std::size_t b0, std::size_t e0) {
+      bond_t<L.value, F.value, true>(nv, mv, s, pc, p, f, b0, e0, d);
+    });
   }
   static void pressure_integrate_bond_damped(const neighbour_view<Real>& nv,
                                              const material_view<Real>& mv,
@@ -520,8 +555,8 @@ struct elastic_body {
                                              const velocity_view<Real>& v, const state_out<Real>& o,
                                              const step_params<Real>& sp, std::size_t b,
                                              std::size_t e) {
-    by_layout(nv, [&](auto L, auto F) {
-      pressure_integrate_t<L.value, F.value, true, true>(nv, mv, s, pc, p, f, d, v, o, sp, {}, b, e);
+    by_layout(nv, b, e, [&](auto L, auto F, std::size_t b0, std::size_t e0) {
+      pressure_integrate_t<L.value, F.value, true, true>(nv, mv, s, pc, p, f, d, v, o, sp, {}, b0, e0);
     });
   }
 

@@ -101,6 +101,26 @@ struct failure_body {
       return pi + pj;
   }
 
+  // fn(factors?, b, e) over [begin, end) cut where neighbour_view::skin
+  // changes (as elastic_body::by_layout): groups whose factors are all 1 run
+  // without them, the same bits.
+  template <class Fn>
+  static void by_skin(const neighbour_view<Real>& nv, std::size_t begin, std::size_t end, Fn&& fn) {
+    if (!nv.factor || !nv.skin) {
+      fn(nv.factor != nullptr, begin, end);
+      return;
+    }
+    std::size_t b = begin;
+    while (b < end) {
+      const bool sk = nv.skin[b / max_lanes] != 0;
+      std::size_t e = (b / max_lanes + 1) * max_lanes;
+      while (e < end && (nv.skin[e / max_lanes] != 0) == sk) e += max_lanes;
+      e = e < end ? e : end;
+      fn(sk, b, e);
+      b = e;
+    }
+  }
+
   template <bool Lat, bool F>
   static void pressure(const neighbour_view<Real>& nv, const bond_state_view<Real>& bs,
                        const material_view<Real>& mv, const state_view<Real>& s,
@@ -256,38 +276,42 @@ struct failure_body {
                              const failure_counts<Real>& counts, const force_view<Real>& jump,
                              const force_view<Real>& out, std::size_t begin, std::size_t end) {
     const bool lat = bs.slot_sepx != nullptr;
-    auto go = [&](auto L, auto J, auto F) {
-      force<L.value, J.value, F.value>(nv, bs, st, mv, s, pc, p, body, counts, jump, out, begin, end);
-    };
     using T = std::true_type;
     using N = std::false_type;
-    if (nv.factor) {
-      if (jump.fx) {
-        if (lat) go(T{}, T{}, T{}); else go(N{}, T{}, T{});
+    by_skin(nv, begin, end, [&](bool fac, std::size_t b0, std::size_t e0) {
+      auto go = [&](auto L, auto J, auto F) {
+        force<L.value, J.value, F.value>(nv, bs, st, mv, s, pc, p, body, counts, jump, out, b0, e0);
+      };
+      if (fac) {
+        if (jump.fx) {
+          if (lat) go(T{}, T{}, T{}); else go(N{}, T{}, T{});
+        } else {
+          if (lat) go(T{}, N{}, T{}); else go(N{}, N{}, T{});
+        }
+      } else if (jump.fx) {
+        if (lat) go(T{}, T{}, N{}); else go(N{}, T{}, N{});
       } else {
-        if (lat) go(T{}, N{}, T{}); else go(N{}, N{}, T{});
+        if (lat) go(T{}, N{}, N{}); else go(N{}, N{}, N{});
       }
-    } else if (jump.fx) {
-      if (lat) go(T{}, T{}, N{}); else go(N{}, T{}, N{});
-    } else {
-      if (lat) go(T{}, N{}, N{}); else go(N{}, N{}, N{});
-    }
+    });
   }
 
   static void pressure_dispatch(const neighbour_view<Real>& nv, const bond_state_view<Real>& bs,
                                 const material_view<Real>& mv, const state_view<Real>& s,
                                 const pair_coeffs<Real>& pc, Real* p, std::size_t begin,
                                 std::size_t end) {
-    if (nv.factor) {
-      if (bs.slot_sepx)
-        pressure<true, true>(nv, bs, mv, s, pc, p, begin, end);
-      else
-        pressure<false, true>(nv, bs, mv, s, pc, p, begin, end);
-    } else if (bs.slot_sepx) {
-      pressure<true, false>(nv, bs, mv, s, pc, p, begin, end);
-    } else {
-      pressure<false, false>(nv, bs, mv, s, pc, p, begin, end);
-    }
+    by_skin(nv, begin, end, [&](bool fac, std::size_t b0, std::size_t e0) {
+      if (fac) {
+        if (bs.slot_sepx)
+          pressure<true, true>(nv, bs, mv, s, pc, p, b0, e0);
+        else
+          pressure<false, true>(nv, bs, mv, s, pc, p, b0, e0);
+      } else if (bs.slot_sepx) {
+        pressure<true, false>(nv, bs, mv, s, pc, p, b0, e0);
+      } else {
+        pressure<false, false>(nv, bs, mv, s, pc, p, b0, e0);
+      }
+    });
   }
 };
 

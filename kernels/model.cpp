@@ -134,6 +134,7 @@ neighbour_view<Real> model<Real>::neighbours_general() const {
     v.factor = bond_factor.data();
     v.pfactor = press_factor.data();
     v.pfactor_j = press_factor_j.data();
+    if (!skin_groups.empty()) v.skin = skin_groups.data();
   }
   return v;
 }
@@ -293,8 +294,23 @@ const char* to_string(surface_correction c) noexcept {
 // between two bulk particles is exactly 1; f_ij = f_ji bitwise (both ends
 // evaluate a symmetric expression of the same doubles).
 template <class Real>
+void model<Real>::compute_skin() {
+  skin_groups.clear();
+  if (bond_factor.empty()) return;
+  const std::size_t G = stride / max_lanes;
+  skin_groups.assign(G, 0);
+  for (std::size_t i = 0; i < stride; ++i)
+    for (int k = 0; k < slots; ++k) {
+      const std::size_t off = slot(k, i);
+      if (bond_factor[off] != Real(1) || press_factor[off] != Real(1) || press_factor_j[off] != Real(1))
+        skin_groups[i / max_lanes] = 1;
+    }
+}
+
+template <class Real>
 void model<Real>::set_surface_correction(surface_correction c) {
   correction = c;
+  skin_groups.clear();
   for (auto* a : {&bond_factor, &press_factor, &press_factor_j}) a->clear();
   if (c == surface_correction::none || n == 0 || slots == 0) return;
   const double tol = (sizeof(Real) == sizeof(float) ? 1e-5 : 1e-9) * n0;
@@ -383,6 +399,7 @@ void model<Real>::set_surface_correction(surface_correction c) {
         bond_factor[off] = Real(0.5 * (double(press_factor[off]) + double(press_factor_j[off])));
       }
   }
+  compute_skin();
 }
 
 template <class Real>
@@ -414,6 +431,7 @@ void model<Real>::reorder(const particle_permutation& P) {
   for (auto* a : {&r0x, &r0y, &inv_r0}) P.blocked(*a, slots);
   if (!bond_factor.empty())
     for (auto* a : {&bond_factor, &press_factor, &press_factor_j}) P.blocked(*a, slots);
+  compute_skin();
   for (std::size_t k = 0; k < n; ++k) index_of_id[std::size_t(id[k])] = std::int32_t(k);
   compute_runs();
 }
@@ -518,6 +536,7 @@ model<To> convert(const model<From>& a) {
   cv(a.bond_factor, b.bond_factor);
   cv(a.press_factor, b.press_factor);
   cv(a.press_factor_j, b.press_factor_j);
+  b.skin_groups = a.skin_groups;
   return b;
 }
 

@@ -265,6 +265,9 @@ class model {
   /// bitwise the uncorrected model).
   surface_correction correction = surface_correction::none;
   avector<Real> bond_factor, press_factor, press_factor_j;
+  /// neighbour_view::skin of the factors (rebuilt by reorder)
+  avector<std::uint8_t> skin_groups;
+  void compute_skin();
   /// Computes bond_factor from the reference configuration (the current
   /// bonds' r0 and weights, any layout, order, re, material) for the
   /// correction c (surface_correction); none clears it. Call before any

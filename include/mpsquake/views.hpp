@@ -74,6 +74,11 @@ struct neighbour_view {
   const Real* factor = nullptr;
   const Real* pfactor = nullptr;
   const Real* pfactor_j = nullptr;
+  /// Optional with the factors, [stride / max_lanes]: 1 where a group of
+  /// max_lanes particles has a factor != 1 in some slot (the skin), 0 where
+  /// all are 1: the kernels run such a group without the factors (the same
+  /// bits) and read no factor there. nullptr: every group reads them.
+  const std::uint8_t* skin = nullptr;
   /// Where slot k of particle i lives: slot_index(slots, k, i), the blocked
   /// layout. j and every per-slot array read with this view (r0x, r0y,
   /// inv_r0, a failure scene's bond state) follow it.

@@ -254,3 +254,39 @@ TEMPLATE_TEST_CASE("surface correction: failure kernels with unbounded strength 
     CHECK(broken > m.n);
   }
 }
+
+// The kernels skip the factors on groups whose factors are all 1
+// (neighbour_view::skin): bitwise what the corrected body computes there.
+TEMPLATE_TEST_CASE("surface correction: skipping the factors off the skin changes no bit",
+                   "[surface][twins]", float, double) {
+  using Real = TestType;
+  lattice_spec s = rectangle_spec(40, 30, 2.1);
+  s.surface = surface_correction::moment;
+  model<Real> m = build_lattice<Real>(s);
+  std::size_t skin = 0;
+  for (std::uint8_t g : m.skin_groups) skin += g;
+  REQUIRE(skin > 0);
+  REQUIRE(skin < m.skin_groups.size());  // some groups are bulk
+  std::mt19937_64 rng(11);
+  state_opts o;
+  o.du = 1e-3;
+  randomize(m, rng, o);
+  for (isa k : available_isas()) {
+    INFO("isa " << isa_name(k));
+    neighbour_view<Real> nv = m.neighbours(), all = nv;
+    REQUIRE(nv.skin != nullptr);
+    all.skin = nullptr;
+    avector<Real> p1(m.stride), p2(m.stride), f1x(m.stride), f1y(m.stride), f1t(m.stride), f2x(m.stride),
+        f2y(m.stride), f2t(m.stride);
+    pressure_pass<Real>(k, nv, m.material_data(), m.state(), m.coeffs(), p1.data(), 0, m.stride);
+    pressure_pass<Real>(k, all, m.material_data(), m.state(), m.coeffs(), p2.data(), 0, m.stride);
+    force_pass<Real>(k, nv, m.material_data(), m.state(), m.coeffs(), p1.data(), {f1x.data(), f1y.data(), f1t.data()},
+                     0, m.stride);
+    force_pass<Real>(k, all, m.material_data(), m.state(), m.coeffs(), p1.data(), {f2x.data(), f2y.data(), f2t.data()},
+                     0, m.stride);
+    CHECK(all_same(p1, p2));
+    CHECK(all_same(f1x, f2x));
+    CHECK(all_same(f1y, f2y));
+    CHECK(all_same(f1t, f2t));
+  }
+}

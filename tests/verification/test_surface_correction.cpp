@@ -46,21 +46,26 @@ double rayleigh_error(double nu, int ppw, surface_correction sc) {
 }
 }  // namespace
 
+// Measured (re 2.1 D, 20 ppw): none -1.24 % (nu 0.25), +1.30 % (0.49);
+// moment -0.54 %, -0.17 %.
 TEST_CASE("surface correction: Rayleigh wave speed at 20 ppw", "[verification][surface]") {
-  const double nu = GENERATE(0.25, 0.40);
+  const double nu = GENERATE(0.25, 0.49);
   const double e0 = rayleigh_error(nu, 20, surface_correction::none);
   const double e1 = rayleigh_error(nu, 20, surface_correction::moment);
   rayleigh_error(nu, 20, surface_correction::volume);  // reported only
-  INFO("nu " << nu << ": none " << 100 * e0 << " %, volume " << 100 * e1 << " %");
-  CHECK(std::abs(e1) < 0.5 * std::abs(e0));
+  INFO("nu " << nu << ": none " << 100 * e0 << " %, moment " << 100 * e1 << " %");
+  CHECK(std::abs(e1) < 0.007);
+  CHECK(std::abs(e1) < 0.6 * std::abs(e0));
 }
 
+// Measured (re 2.1 D, H = 10 D): none -5.40 % (nu 0.25), +12.66 % (0.49);
+// moment -2.32 %, +0.06 %.
 TEST_CASE("surface correction: cantilever at H = 10 D", "[verification][surface]") {
   const double nu = GENERATE(0.25, 0.49);
   const double e0 = vt::cantilever(nu, 10, 2.1, surface_correction::none).error;
   const double e1 = vt::cantilever(nu, 10, 2.1, surface_correction::moment).error;
-  vt::cantilever(nu, 10, 2.1, surface_correction::volume);  // reported only
-  INFO("nu " << nu << ": none " << 100 * e0 << " %, volume " << 100 * e1 << " %");
+  INFO("nu " << nu << ": none " << 100 * e0 << " %, moment " << 100 * e1 << " %");
+  CHECK(std::abs(e1) < 0.03);
   CHECK(std::abs(e1) < 0.5 * std::abs(e0));
 }
 
