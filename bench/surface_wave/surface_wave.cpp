@@ -95,11 +95,16 @@ int main(int argc, char** argv) {
   for (auto& v : spec.domain.vertices) v.x += sx, v.y += sy;
   const point2 Os{O.x + sx, O.y + sy};
   spec.materials = {material::from_engineering("soft ground", 20, 720, 0.40)};
-  spec.surface = sc;
+  // the lattice, then the correction's factors (timed apart: the set-up cost)
   const auto tb = std::chrono::steady_clock::now();
   model<double> m = build_lattice<double>(spec);
-  const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tb).count();
-  std::fprintf(stderr, "build (surface %s): %zu particles, %.3f s\n", to_string(sc), m.n, build_s);
+  const auto tf = std::chrono::steady_clock::now();
+  m.set_surface_correction(sc);
+  const auto te = std::chrono::steady_clock::now();
+  const double build_s = std::chrono::duration<double>(te - tb).count();
+  const double factor_s = std::chrono::duration<double>(te - tf).count();
+  std::fprintf(stderr, "build (surface %s): %zu particles, %.3f s, of which the factors %.3f s\n",
+               to_string(sc), m.n, build_s, factor_s);
   tbb_executor ex(threads);
   const dt_estimate est = estimate_stable_dt(m, {}, &ex);
   const double dt = 0.9 * est.dt_limit;
