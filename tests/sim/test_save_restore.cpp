@@ -199,6 +199,19 @@ TEST_CASE("save/restore: rayleigh.form = bond goes on bitwise", "[save][bond]") 
   fs::remove_all(dir);
 }
 
+// The option is in the saved scene; the factors are recomputed from it when
+// the restored simulation builds its body (format version 4).
+TEST_CASE("save/restore: lattice.surface_correction = moment goes on bitwise", "[save][surface]") {
+  const fs::path dir = temp_dir("surface");
+  const scene sc = load_scene(case_file("wave-slope.toml"),
+                              std::vector<std::string>{"lattice.D=8", "run.duration_s=0.6",
+                                                       "lattice.surface_correction=\"moment\""});
+  REQUIRE(sc.lattice.surface == surface_correction::moment);
+  const std::size_t total = simulation(sc).total_steps();
+  check_continues(sc, {false, total / 3}, 2 * total / 3, dir);
+  fs::remove_all(dir);
+}
+
 TEST_CASE("save/restore: in float precision", "[save]") {
   const fs::path dir = temp_dir("float");
   const scene sc = wave_slope_small(true);
