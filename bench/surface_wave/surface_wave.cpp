@@ -20,6 +20,7 @@
 // arrival-time differences (the Rayleigh pulse speed) and compares it with
 // the exact Rayleigh speed.
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -42,6 +43,7 @@ int main(int argc, char** argv) {
   double D = 2, angle = 0, re = 2.1, duration = 0.9;
   unsigned threads = 2;
   std::string out;
+  surface_correction sc = surface_correction::none;
   for (int a = 1; a < argc; ++a) {
     const std::string s = argv[a];
     auto next = [&]() -> std::string {
@@ -54,8 +56,15 @@ int main(int argc, char** argv) {
     else if (s == "--threads") threads = unsigned(std::stoul(next()));
     else if (s == "--duration") duration = std::stod(next());
     else if (s == "--out") out = next();
+    else if (s == "--surface") {
+      const std::string v = next();
+      if (v == "none") sc = surface_correction::none;
+      else if (v == "volume") sc = surface_correction::volume;
+      else if (v == "moment") sc = surface_correction::moment;
+      else throw std::invalid_argument("--surface: expected none, volume or moment, got " + v);
+    }
     else {
-      std::fprintf(stderr, "usage: %s --D D --angle 0|45 [--re 2.1] [--threads N] [--duration s] [--out FILE.csv]\n",
+      std::fprintf(stderr, "usage: %s --D D --angle 0|45 [--re 2.1] [--threads N] [--duration s] [--surface none|volume|moment] [--out FILE.csv]\n",
                    argv[0]);
       return 2;
     }
@@ -86,7 +95,16 @@ int main(int argc, char** argv) {
   for (auto& v : spec.domain.vertices) v.x += sx, v.y += sy;
   const point2 Os{O.x + sx, O.y + sy};
   spec.materials = {material::from_engineering("soft ground", 20, 720, 0.40)};
+  // the lattice, then the correction's factors (timed apart: the set-up cost)
+  const auto tb = std::chrono::steady_clock::now();
   model<double> m = build_lattice<double>(spec);
+  const auto tf = std::chrono::steady_clock::now();
+  m.set_surface_correction(sc);
+  const auto te = std::chrono::steady_clock::now();
+  const double build_s = std::chrono::duration<double>(te - tb).count();
+  const double factor_s = std::chrono::duration<double>(te - tf).count();
+  std::fprintf(stderr, "build (surface %s): %zu particles, %.3f s, of which the factors %.3f s\n",
+               to_string(sc), m.n, build_s, factor_s);
   tbb_executor ex(threads);
   const dt_estimate est = estimate_stable_dt(m, {}, &ex);
   const double dt = 0.9 * est.dt_limit;
@@ -118,8 +136,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   const material& mt = spec.materials[0];
-  std::fprintf(f, "# surface_wave D=%g angle=%g re=%g particles=%zu dt=%.9g vs=%.9g vp=%.9g nu=%.6f sigma=%g\n",
-               D, angle, re, m.particles(), dt, mt.vs(), mt.vp(), mt.poisson(), sigma);
+  std::fprintf(f, "# surface_wave D=%g angle=%g re=%g surface=%s particles=%zu dt=%.9g vs=%.9g vp=%.9g nu=%.6f sigma=%g\n",
+               D, angle, re, to_string(sc), m.particles(), dt, mt.vs(), mt.vp(), mt.poisson(), sigma);
   for (std::size_t r = 0; r < rec.size(); ++r) {
     const double ds = (m.x0[rec[r]] - Os.x) * t.x + (m.y0[rec[r]] - Os.y) * t.y;
     const double dn = (m.x0[rec[r]] - Os.x) * nin.x + (m.y0[rec[r]] - Os.y) * nin.y;
@@ -130,16 +148,23 @@ int main(int argc, char** argv) {
   std::fprintf(f, "\n");
   elastic_solver<double> sol(m, dt, est, ex);
   const auto nsteps = std::size_t(std::ceil(duration / dt));
+  double step_s = 0;  // the solver's steps alone (the records' writing aside)
   for (std::size_t k = 0; k <= nsteps; ++k) {
     const auto st = m.state();
     std::fprintf(f, "%.9g", double(k) * dt);
     for (std::size_t i : rec)
       std::fprintf(f, ",%.9e,%.9e", st.ux[i] * nin.x + st.uy[i] * nin.y, st.ux[i] * t.x + st.uy[i] * t.y);
     std::fprintf(f, "\n");
-    if (k < nsteps) sol.step();
+    if (k < nsteps) {
+      const auto t0 = std::chrono::steady_clock::now();
+      sol.step();
+      step_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
   }
   std::fclose(f);
-  std::printf("D = %g, angle %g: %zu particles, dt %.4g s, %zu steps -> %s\n", D, angle, m.particles(), dt,
-              nsteps, out.c_str());
+  std::printf("D = %g, angle %g, surface %s: %zu particles, dt %.6g s, %zu steps, build %.3f s, "
+              "steps %.3f s = %.3f ns per particle-step -> %s\n",
+              D, angle, to_string(sc), m.particles(), dt, nsteps, build_s, step_s,
+              1e9 * step_s / (double(nsteps) * double(m.particles())), out.c_str());
   return 0;
 }
