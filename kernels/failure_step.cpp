@@ -322,6 +322,7 @@ void failure_solver<Real>::sweep_close() {
 
 template <class Real>
 void failure_solver<Real>::walls() {
+  if (force_hook_) force_hook_();
   if (walls_.empty()) return;
   const wall_counts c = wall_pass<Real>(walls_, m_.x0.data(), m_.y0.data(), m_.state(), m_.mu.data(),
                                         double(m_.coeffs().k_normal), m_.D, m_.re, m_.forces());

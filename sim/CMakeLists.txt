@@ -8,7 +8,7 @@ add_library(mpsquake_sim scenes.cpp
             motion.cpp accelerogram_file.cpp scene_file.cpp scene/toml_reader.cpp scene/overrides.cpp
             scene/geometry_checks.cpp scene/read_lattice.cpp scene/read_materials.cpp
             scene/read_geometry.cpp scene/read_failure.cpp scene/read_base.cpp
-            scene/read_motion.cpp scene/read_run.cpp
+            scene/read_motion.cpp scene/read_run.cpp scene/read_biaxial.cpp biaxial.cpp
             run_estimate.cpp output.cpp output_snapshot.cpp result_folder.cpp xdmf.cpp run.cpp scene_body.cpp simulation.cpp simulation_state.cpp
             campaign/campaign_file.cpp campaign/design.cpp campaign/store.cpp campaign/sample_run.cpp
             campaign/campaign_run.cpp campaign/campaign_report.cpp)
@@ -66,7 +66,8 @@ target_compile_definitions(mpsquake PRIVATE MPSQUAKE_VERSION="${PROJECT_VERSION}
 # take effect without a build).
 include(GNUInstallDirs)
 set(MPSQUAKE_PLOT_SCRIPTS ${PROJECT_SOURCE_DIR}/scripts/plot_receivers.py
-    ${PROJECT_SOURCE_DIR}/scripts/plot_collapse.py ${PROJECT_SOURCE_DIR}/scripts/plot_campaign.py CACHE INTERNAL "plot scripts the program calls")
+    ${PROJECT_SOURCE_DIR}/scripts/plot_collapse.py ${PROJECT_SOURCE_DIR}/scripts/plot_campaign.py
+    ${PROJECT_SOURCE_DIR}/scripts/plot_biaxial.py CACHE INTERNAL "plot scripts the program calls")
 set(MPSQUAKE_SCRIPTS_DIR ${CMAKE_INSTALL_DATADIR}/mpsquake/scripts CACHE INTERNAL "installed plot scripts")
 file(RELATIVE_PATH MPSQUAKE_SCRIPTS_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR}
      ${CMAKE_INSTALL_PREFIX}/${MPSQUAKE_SCRIPTS_DIR})

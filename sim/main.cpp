@@ -129,7 +129,9 @@ int run_file(const std::string& file, const std::string& out, const std::vector<
   }
   if (plots && r.stats.completed) {  // no pictures beside partial files
     const auto script = plot_script(argv0);
-    if (script.empty() || !std::filesystem::exists("/usr/bin/python3")) {
+    if (sc.receivers.empty() && sc.biaxial.enabled) {
+      // a biaxial scene without receivers: no receiver plot
+    } else if (script.empty() || !std::filesystem::exists("/usr/bin/python3")) {
       std::fprintf(stderr, "mpsquake: no plots (share/mpsquake/scripts/plot_receivers.py beside the "
                    "program, or /usr/bin/python3, not found)\n");
     } else {
@@ -137,15 +139,27 @@ int run_file(const std::string& file, const std::string& out, const std::vector<
       if (std::system(cmd.c_str()) != 0)
         std::fprintf(stderr, "mpsquake: warning: plotting failed (%s)\n", cmd.c_str());
     }
+    // a biaxial scene: its curves and the shear band (biaxial.png, biaxial_band.png)
+    const auto biaxial = plot_script(argv0, "plot_biaxial.py");
+    if (sc.biaxial.enabled && !biaxial.empty() && std::filesystem::exists("/usr/bin/python3")) {
+      const std::string cmd = "/usr/bin/python3 '" + biaxial.string() + "' '" + out + "'";
+      if (std::system(cmd.c_str()) != 0)
+        std::fprintf(stderr, "mpsquake: warning: plotting failed (%s)\n", cmd.c_str());
+    }
     // a scene with failure: the deformed body with the broken bonds at every stage end
     const auto collapse = plot_script(argv0, "plot_collapse.py");
-    if (r.failure && !collapse.empty() && std::filesystem::exists("/usr/bin/python3")) {
+    if (r.failure && !sc.biaxial.enabled && !collapse.empty() && std::filesystem::exists("/usr/bin/python3")) {
       const std::string cmd = "/usr/bin/python3 '" + collapse.string() + "' '" + out +
                               "' --all-stages --out '" + out + "'";
       if (std::system(cmd.c_str()) != 0)
         std::fprintf(stderr, "mpsquake: warning: plotting failed (%s)\n", cmd.c_str());
     }
   }
+  if (r.biaxial.enabled)
+    std::printf("biaxial: sigma3 %.6g kPa, q_peak %.6g kPa at axial strain %.5g, initial modulus %.6g "
+                "MPa, max kinetic / work %.3g\n",
+                r.biaxial.sigma3 / 1e3, r.biaxial.q_peak / 1e3, r.biaxial.strain_at_peak,
+                r.biaxial.initial_modulus / 1e6, r.biaxial.max_kinetic_over_work);
   if (r.failure && !r.collapse.stage.empty()) {
     std::printf("%-6s %9s %12s %9s %9s\n", "stage", "gal", "slope top m", "broken", "contacts");
     for (std::size_t k = 0; k < r.collapse.stage.size(); ++k)

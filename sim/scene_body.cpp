@@ -1,6 +1,7 @@
 // sim/scene_body.cpp: the particles of a scene: the base row, the surface
 // particle nearest a receiver, and the body of a scene with failure, gravity
-// or a container (its lattice sites and the rigid table).
+// or a container (its lattice sites and the rigid table), or a biaxial
+// specimen (its rigid platens).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -73,6 +74,23 @@ scene_body<Real> build_scene_body(const scene& sc) {
         const point2 p{D / 2 + double(i) * D, D / 2 + double(j) * D};
         if (p.x < out.xmin - 2 * D || p.x > out.xmax + 2 * D) continue;
         ls.points.push_back(p);
+        ls.material.push_back(tm);
+      }
+  }
+  if (sc.biaxial.enabled) {
+    // rigid platens: two rows of fixed particles below and two above the
+    // specimen, as wide as it, bonded to it (the specimen's elastic
+    // constants; bonds that never slip or break), like a container's table
+    material t = mats.front();
+    t.name = "platen";
+    t.cohesion = 1e30;
+    mats.push_back(t);
+    const int tm = int(mats.size()) - 1;
+    const double D = s.D;
+    const long nx = std::lround(sc.biaxial.width / D), ny = 2 * nx;
+    for (long j : {-2L, -1L, ny, ny + 1})
+      for (long i = 0; i < nx; ++i) {
+        ls.points.push_back({D / 2 + double(i) * D, D / 2 + double(j) * D});
         ls.material.push_back(tm);
       }
   }

@@ -38,12 +38,22 @@ scene read_scene(const ctx& c, const toml::table& doc) {
   const table_in root(c, doc, "", "the scene",
                       {"name", "lattice", "geometry", "materials", "layers", "regions", "rayleigh",
                        "base", "input", "receivers", "run", "output", "failure", "gravity",
-                       "container", "collapse"});
+                       "container", "collapse", "biaxial"});
   sc.name = root.string("name", "the scene's name (string)");
   if (!name_ok(sc.name))
     root.bad("name", "a name of letters, digits, '-', '_' and '.'", in_quotes(sc.name));
   const table_in lat = read_lattice(root, sc);
   const material_names mats = read_materials(root, sc);  // before the geometry, which names them
+  if (has_biaxial(root)) {  // the specimen, its platens and loading (no geometry, no container)
+    read_rayleigh(root, sc);
+    read_failure(root, sc);
+    read_biaxial(root, lat, sc);
+    check_rayleigh_form(root, sc);
+    read_receivers(root, sc);
+    read_run(root, sc);
+    read_output(root, sc);
+    return sc;
+  }
   const table_in geo = read_geometry(root, lat, sc);
   read_layers_and_regions(root, geo, mats, sc);
   read_rayleigh(root, sc);

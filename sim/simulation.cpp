@@ -157,6 +157,7 @@ struct typed_impl final : simulation::impl {
     for (std::size_t r = 0; r < rec.size(); ++r)
       rpts.push_back({res.receivers.names[r], res.receivers.at[r].x, res.receivers.at[r].y});
     index_real();
+    if constexpr (failure) st.out_dir = dir->path();  // biaxial.csv
     out = detail::open_result_writer(sc, std::move(dir), m, res.kernels, ex->concurrency(), res.dt,
                                      res.limit.dt_limit, rpts, real, res.receivers.filter);
   }
@@ -370,6 +371,7 @@ struct typed_impl final : simulation::impl {
     res.broken = c.broken;
     res.contacts = c.contacts;
     res.contacts_formed = c.contacts_formed;
+    if constexpr (failure) st.finish(res, opt.progress);
   }
 
   // One pass of the loop: false when the run is over.
@@ -378,6 +380,11 @@ struct typed_impl final : simulation::impl {
       end_run(true);
       return false;
     }
+    if constexpr (failure)
+      if (st.done()) {  // a biaxial test past its peak
+        end_run(false);
+        return false;
+      }
     const double dt = res.dt;
     while (next_stage < stage_step.size() && stage_step[next_stage] == n) stage_report(n);
     const bool sample = n % per_sample == 0;
@@ -465,7 +472,7 @@ struct typed_impl final : simulation::impl {
 
 template <class Real>
 std::unique_ptr<simulation::impl> make_impl(const scene& sc, const simulation_options& opt) {
-  if (sc.failure.enabled || sc.gravity.g > 0 || sc.container.enabled)
+  if (sc.failure.enabled || sc.gravity.g > 0 || sc.container.enabled || sc.biaxial.enabled)
     return std::make_unique<typed_impl<Real, failure_stepper<Real>>>(sc, opt);
   return std::make_unique<typed_impl<Real, elastic_stepper<Real>>>(sc, opt);
 }

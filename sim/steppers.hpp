@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <cstdint>
 #include <memory>
 #include <sstream>
@@ -19,6 +21,7 @@
 #include "mpsquake/diagnostics.hpp"
 #include "mpsquake/failure_solver.hpp"
 #include "mpsquake/solver.hpp"
+#include "biaxial_driver.hpp"
 #include "run_internal.hpp"
 #include "simulation_impl.hpp"
 
@@ -116,6 +119,8 @@ template <class Real>
 struct failure_stepper {
   scene_body<Real> body;
   std::unique_ptr<failure_solver<Real>> sol;
+  std::unique_ptr<biaxial_driver<Real>> biaxial;  ///< a biaxial scene's loading and measurements
+  std::filesystem::path out_dir;                  ///< the result folder (biaxial.csv), if any
 
   /// Returns the steps per receiver sample.
   int build(const scene& sc, run_result& res, executor& ex, const simulation_options& opt) {
@@ -147,9 +152,33 @@ struct failure_stepper {
       sol->set_frame_motion(sc.container.table_x);
     }
     sol->set_gravity(0, -sc.gravity.g);
+    if (sc.biaxial.enabled) {
+      biaxial = std::make_unique<biaxial_driver<Real>>();
+      biaxial->build(sc, body, *sol, std::size_t(per_sample), opt.kernels);
+    }
     return per_sample;
   }
-  void step() { sol->step(); }
+  void step() {
+    sol->step();
+    if (biaxial) biaxial->after_step();
+  }
+  /// A biaxial test that has ended early (past its peak, biaxial.peak_drop).
+  bool done() const { return biaxial && biaxial->done; }
+  /// At the end of the run: a biaxial scene's figures into res.biaxial and
+  /// biaxial.csv into the result folder.
+  void finish(run_result& res, bool progress) {
+    if (!biaxial) return;
+    res.biaxial = biaxial->result();
+    if (!out_dir.empty()) biaxial->write_csv(out_dir / "biaxial.csv");
+    if (progress) {
+      const biaxial_result& b = res.biaxial;
+      std::fprintf(stderr,
+                   "biaxial: sigma3 = %.6g kPa  q_peak = %.6g kPa at axial strain %.4g  initial "
+                   "modulus %.6g MPa  max kinetic / work (axial stage) %.3g\n",
+                   b.sigma3 / 1e3, b.q_peak / 1e3, b.strain_at_peak, b.initial_modulus / 1e6,
+                   b.max_kinetic_over_work);
+    }
+  }
   double solver_time() const { return sol->time(); }
   std::size_t solver_steps() const { return sol->steps(); }
   stepper_counts counts() const {

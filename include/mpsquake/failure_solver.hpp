@@ -181,6 +181,14 @@ class failure_solver {
   /// (k_normal mu w(D) / D^2), so a wall is as stiff as the body.
   void add_wall(double px, double py, double nx, double ny, double friction_deg);
 
+  /// An external force: `hook` (empty: none) is called once per step in the
+  /// walls stage, after the bond and contact forces and before the
+  /// integration, and may add to the model's forces (model::forces(), at the
+  /// current indices: a re-sort may have happened at the start of the step,
+  /// find particles by identity). The biaxial test's confining traction
+  /// (sim/biaxial_driver.hpp). Not saved by io_state.
+  void set_force_hook(std::function<void()> hook) { force_hook_ = std::move(hook); }
+
   /// Makes every bond unbreakable (cohesion 1e30 Pa): a scene with gravity
   /// or a container but without failure.
   void disable_failure();
@@ -264,6 +272,7 @@ class failure_solver {
   void rebuild_candidates_if_needed();
   void resort();
   avector<Real> ux_sort_, uy_sort_;  ///< displacements at the last sort
+  std::function<void()> force_hook_;  ///< set_force_hook
   std::vector<plane_wall> walls_;  ///< wall contacts (contacts.hpp, wall_pass)
   model<Real>& m_;
   executor& ex_;

@@ -82,8 +82,16 @@ void read_receivers(const table_in& root, scene& sc) {
 void read_run(const table_in& root, scene& sc) {
   const table_in run(root.context(), root.table("run", "a [run] table"), "run", "[run]",
                      {"duration_s", "dt_factor"});
-  sc.duration = run.number("duration_s", "a simulated time (number, s)");
-  if (!(sc.duration > 0)) run.bad("duration_s", "a simulated time > 0 s", num(sc.duration));
+  if (sc.biaxial.enabled) {  // the duration follows from [biaxial]
+    if (run.has("duration_s"))
+      run.bad("duration_s",
+              "no duration_s in a biaxial scene (the test lasts biaxial.confine_s + ramp_s / 2 + "
+              "axial_strain_end / strain_rate_per_s = " + num(sc.duration) + " s)",
+              describe(*run.find("duration_s")));
+  } else {
+    sc.duration = run.number("duration_s", "a simulated time (number, s)");
+    if (!(sc.duration > 0)) run.bad("duration_s", "a simulated time > 0 s", num(sc.duration));
+  }
   sc.dt_factor =
       run.opt_number("dt_factor", "a fraction of the stable time step (number)").value_or(0.9);
   if (!(sc.dt_factor > 0 && sc.dt_factor <= 1))

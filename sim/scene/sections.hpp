@@ -11,6 +11,7 @@
 //   [failure], [gravity], [container], [collapse]   read_failure.cpp
 //   [base], [input] (motions: read_motion.cpp)      read_base.cpp
 //   [[receivers]], [run], [output]  read_run.cpp
+//   [biaxial] (in place of [geometry] and what follows it)  read_biaxial.cpp
 #pragma once
 #include <memory>
 #include <optional>
@@ -73,6 +74,13 @@ void read_receivers(const table_in& root, scene& sc);
 void read_run(const table_in& root, scene& sc);
 /// [output]: sample_dt_s, snapshot_dt_s (after [run]).
 void read_output(const table_in& root, scene& sc);
+
+/// Whether the scene has a [biaxial] section.
+bool has_biaxial(const table_in& root);
+/// [biaxial]: the specimen (its domain and material: in place of
+/// [geometry], [[layers]], [[regions]]), refuses the sections a biaxial scene
+/// has no use for, and sets the duration (run.duration_s is then refused).
+void read_biaxial(const table_in& root, const table_in& lat, scene& sc);
 
 // --- motion tables (read_motion.cpp)
 

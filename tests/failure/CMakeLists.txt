@@ -13,6 +13,7 @@ _mpsquake_failure_test(test_failure_kernels unit 120)
 _mpsquake_failure_test(test_contacts unit 120)
 _mpsquake_failure_test(test_sliding_block verification 600)
 _mpsquake_failure_test(test_centrifuge verification 1200)
+_mpsquake_failure_test(test_biaxial verification 300)
 # The case as shipped (D = 0.5 m) is the hidden Catch test "[.long]" of
 # failure_test_centrifuge: 2.5e9 particle-steps, 8 to 20 minutes on the 2-core
 # machine, too long for CI; run it by hand:

@@ -17,6 +17,7 @@
 
 #include "mpsquake/kernels.hpp"
 #include "mpsquake/model.hpp"
+#include "mpsquake/sim/biaxial.hpp"
 #include "mpsquake/sim/output.hpp"
 #include "mpsquake/sim/result_folder.hpp"
 #include "mpsquake/sim/scene.hpp"
@@ -84,6 +85,9 @@ struct run_result {
   /// Reference midpoints (x0, y0) of the bonds broken by the end of the
   /// collapse stage (all bonds broken at the end if there was no collapse).
   std::vector<point2> broken_midpoints;
+  /// A biaxial scene ([biaxial]): the peak deviator, its strain, sigma3, the
+  /// initial modulus (enabled = false otherwise).
+  biaxial_result biaxial;
 };
 
 /// The particles of a scene with failure, gravity or a container, as

@@ -82,6 +82,25 @@ struct collapse_spec {
   std::vector<double> stage_amplitude;
 };
 
+/// The biaxial test (cases/biaxial.toml, docs/scene-files.md "[biaxial]"):
+/// a width x 2 width specimen of the scene's one material on the square
+/// lattice, rigid platens (two rows of fixed particles) bonded to its top
+/// and bottom, a confining pressure on its two lateral faces as a traction
+/// that follows the deforming surface, the top platen driven down at a
+/// constant axial strain rate; no gravity (sim/biaxial_driver.hpp).
+struct biaxial_spec {
+  bool enabled = false;
+  double width = 0;             ///< m (the specimen is width x 2 width)
+  double confining = 0;         ///< sigma3 (Pa, compression positive)
+  double strain_rate = 0;       ///< axial strain rate (1/s)
+  double axial_strain_end = 0;  ///< the test ends at this axial strain
+  double confine_s = 0;         ///< sigma3 ramped up smoothly over the first half, held the second
+  double ramp_s = 0;            ///< the platen's velocity ramped up smoothly over this time
+  /// The test ends early once the deviator has fallen below (1 - peak_drop)
+  /// times its peak (after the peak); 0: it runs to axial_strain_end.
+  double peak_drop = 0.2;
+};
+
 struct scene {
   std::filesystem::path path;          ///< the file read ("" for parse_scene)
   std::string text;                    ///< the file's text as read
@@ -125,6 +144,7 @@ struct scene {
   gravity_spec gravity;
   container_spec container;
   collapse_spec collapse;
+  biaxial_spec biaxial;
 };
 
 /// Reads, applies `overrides` ("lattice.D=4", "materials.0.damping=0.05",
