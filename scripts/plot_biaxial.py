@@ -9,8 +9,9 @@ biaxial.png, from RESULT_DIR/biaxial.csv (written by the run):
           marked;
   right   the kinetic energy as a fraction of the external work done on the
           specimen (log scale): the test is quasi-static while it stays small.
-biaxial_band.png, from RESULT_DIR/result.h5 (its last snapshot): the particles
-at their deformed positions (grey) and the broken bonds drawn as red lines
+biaxial_band.png, from RESULT_DIR/result.h5 (its last snapshot), and
+biaxial_band_peak.png (the snapshot nearest the peak of q): the particles at
+their deformed positions (grey) and the broken bonds drawn as red lines
 between their two particles: the shear band.
 Needs the Debian numpy, matplotlib and h5py (/usr/bin/python3).
 """
@@ -59,34 +60,41 @@ def curves(csv, png):
     fig.tight_layout()
     fig.savefig(png, dpi=110)
     plt.close(fig)
+    return float(d["t_s"][k])
 
 
-def band(h5, png):
+def band(h5, png, t_want=None):
+    """The broken bonds of the snapshot nearest t_want (None: the last)."""
     import h5py
 
     with h5py.File(h5, "r") as f:
         x0 = np.asarray(f["particles/x0"][()])
         y0 = np.asarray(f["particles/y0"][()])
-        if "snapshots" not in f or not len(f["snapshots"]):
+        snaps = f["snapshots"] if "snapshots" in f else None
+        count = int(snaps.attrs.get("count", len(snaps))) if snaps is not None else 0
+        names = sorted(snaps.keys())[:count] if count else []
+        if not names:
             print(f"plot_biaxial.py: {h5}: no snapshot, no band picture", file=sys.stderr)
             return
-        name = sorted(f["snapshots"].keys())[-1]
-        g = f["snapshots"][name]
+        times = [float(snaps[n]["t"][()]) for n in names]
+        k = len(names) - 1 if t_want is None else int(np.argmin(np.abs(np.asarray(times) - t_want)))
+        g = snaps[names[k]]
         x = x0 + np.asarray(g["ux"][()])
         y = y0 + np.asarray(g["uy"][()])
-        t = float(g.attrs["t"]) if "t" in g.attrs else float("nan")
+        t = times[k]
         b = np.asarray(g["broken"][()]).reshape(-1, 2) if "broken" in g else np.zeros((0, 2), int)
     fig, ax = plt.subplots(figsize=(4.5, 8))
     ax.scatter(x, y, s=4, c="0.7", linewidths=0)
     if len(b):
         seg = np.stack([np.stack([x[b[:, 0]], y[b[:, 0]]], 1), np.stack([x[b[:, 1]], y[b[:, 1]]], 1)], 1)
-        ax.add_collection(LineCollection(seg, colors="#d62728", linewidths=1.2))
+        ax.add_collection(LineCollection(seg, colors="#d62728", linewidths=1.0))
     ax.set_aspect("equal")
-    ax.set_title(f"broken bonds: {len(b)} (t = {t:.3g} s)")
+    what = "last snapshot" if t_want is None else f"snapshot nearest the peak (t = {t_want:.3g} s)"
+    ax.set_title(f"broken bonds: {len(b)}, t = {t:.3g} s\n{what}", fontsize=9)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     fig.tight_layout()
-    fig.savefig(png, dpi=110)
+    fig.savefig(png, dpi=100)
     plt.close(fig)
 
 
@@ -99,10 +107,11 @@ def main():
     csv = os.path.join(a.dir, "biaxial.csv")
     if not os.path.exists(csv):
         fail(f"{csv}: not found (is it a biaxial run?)")
-    curves(csv, os.path.join(out, "biaxial.png"))
+    t_peak = curves(csv, os.path.join(out, "biaxial.png"))
     h5 = os.path.join(a.dir, "result.h5")
     if os.path.exists(h5):
         band(h5, os.path.join(out, "biaxial_band.png"))
+        band(h5, os.path.join(out, "biaxial_band_peak.png"), t_peak)
 
 
 if __name__ == "__main__":

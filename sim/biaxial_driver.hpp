@@ -266,6 +266,9 @@ struct biaxial_driver {
       }
       if (r.work > 0) b.max_kinetic_over_work = std::max(b.max_kinetic_over_work, r.kinetic / r.work);
     }
+    for (const row& r : rows)
+      if (r.t > bx.confine_s && r.eps_a <= b.strain_at_peak && r.work > 0)
+        b.max_kinetic_over_work_to_peak = std::max(b.max_kinetic_over_work_to_peak, r.kinetic / r.work);
     // the initial slope: least squares of sigma1 against eps_a after the
     // velocity ramp (its transient) up to q = 0.4 q_peak
     double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;

@@ -157,9 +157,10 @@ int run_file(const std::string& file, const std::string& out, const std::vector<
   }
   if (r.biaxial.enabled)
     std::printf("biaxial: sigma3 %.6g kPa, q_peak %.6g kPa at axial strain %.5g, initial modulus %.6g "
-                "MPa, max kinetic / work %.3g\n",
+                "MPa, max kinetic / work %.3g (%.3g up to the peak)\n",
                 r.biaxial.sigma3 / 1e3, r.biaxial.q_peak / 1e3, r.biaxial.strain_at_peak,
-                r.biaxial.initial_modulus / 1e6, r.biaxial.max_kinetic_over_work);
+                r.biaxial.initial_modulus / 1e6, r.biaxial.max_kinetic_over_work,
+                r.biaxial.max_kinetic_over_work_to_peak);
   if (r.failure && !r.collapse.stage.empty()) {
     std::printf("%-6s %9s %12s %9s %9s\n", "stage", "gal", "slope top m", "broken", "contacts");
     for (std::size_t k = 0; k < r.collapse.stage.size(); ++k)

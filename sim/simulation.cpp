@@ -412,6 +412,11 @@ struct typed_impl final : simulation::impl {
   // Saved states (sim/simulation_state.cpp): the model, the solver, the
   // loop's per-receiver and per-stage state.
   void io_typed(detail::state_archive& a) override {
+    if constexpr (failure)
+      if (st.biaxial)  // its loading and samples (sim/biaxial_driver.hpp) are not in the archive
+        throw std::runtime_error(
+            "simulation::save / restore: not implemented for a biaxial scene ([biaxial]): its "
+            "loading state and samples are not saved");
     a.section("model");
     detail::io_model(a, m);
     a.section("solver");

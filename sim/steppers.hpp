@@ -174,9 +174,9 @@ struct failure_stepper {
       const biaxial_result& b = res.biaxial;
       std::fprintf(stderr,
                    "biaxial: sigma3 = %.6g kPa  q_peak = %.6g kPa at axial strain %.4g  initial "
-                   "modulus %.6g MPa  max kinetic / work (axial stage) %.3g\n",
+                   "modulus %.6g MPa  max kinetic / work (axial stage) %.3g, up to the peak %.3g\n",
                    b.sigma3 / 1e3, b.q_peak / 1e3, b.strain_at_peak, b.initial_modulus / 1e6,
-                   b.max_kinetic_over_work);
+                   b.max_kinetic_over_work, b.max_kinetic_over_work_to_peak);
     }
   }
   double solver_time() const { return sol->time(); }

@@ -22,6 +22,8 @@ struct biaxial_result {
   /// 0 when there is no such sample: a ramp too long for the strain at peak).
   double initial_modulus = 0;
   double max_kinetic_over_work = 0;  ///< the largest ratio of kinetic energy to external work, axial stage
+  /// The same up to the peak (the post-peak failure is dynamic)
+  double max_kinetic_over_work_to_peak = 0;
   std::size_t samples = 0;    ///< rows of biaxial.csv
   /// The state at the end of the confining stage (its last sample): the
   /// axial stress on the top and bottom platens, the mean virial stress of
