@@ -42,7 +42,7 @@ def main():
     path = args[0] if args else os.path.join(here, "runs.csv")
     groups = {}
     for r in csv.DictReader(open(path)):
-        if r["status"] != "ok":
+        if r["status"] != "ok" and not r["status"].startswith("unstable"):
             continue
         key = (float(r["D_m"]), float(r["micro_c_kPa"]), float(r["micro_phi_deg"]))
         groups.setdefault(key, []).append(r)
@@ -57,7 +57,7 @@ def main():
         s3 = [float(r["sigma3_kPa"]) for r in rs]
         q = [float(r["q_peak_kPa"]) for r in rs]
         c, phi, res = fit(s3, q)
-        ke = max(float(r["max_kinetic_over_work"]) for r in rs)
+        ke = max((float(r["max_kinetic_over_work"]) for r in rs if r["status"] == "ok"), default=float("nan"))
         walls = "/".join(f"{float(r['wall_s']):.0f}" for r in rs)
         print(f"| {key[0]:g} | {key[1]:g} | {key[2]:g} | {' / '.join(f'{x:.0f}' for x in q)} | {c:.0f} | "
               f"{phi:.2f} | {res:.1f} | {ke:.3g} | {walls} |")
