@@ -128,10 +128,11 @@ struct typed_impl final : simulation::impl {
     const char* prec = sizeof(Real) == 8 ? "double" : "float";
     if constexpr (failure)
       std::fprintf(stderr,
-                   "mpsquake run: %s: %zu particles (%zu rigid table particles; %s, %s kernels, %u "
+                   "mpsquake run: %s: %zu particles (%zu rigid %s particles; %s, %s kernels, %u "
                    "threads), failure %s, damping %s, gravity %.4g m/s2\n  %s\n  dt = %.6g s (%.3f "
                    "of dt_limit %.6g s); setup %.1f s\n",
-                   sc.name.c_str(), res.particles, res.boundary_particles, prec, res.kernels.c_str(),
+                   sc.name.c_str(), res.particles, res.boundary_particles,
+                   sc.biaxial.enabled ? "platen" : "table", prec, res.kernels.c_str(),
                    ex->concurrency(), sc.failure.enabled ? "on" : "off", res.damped ? "on" : "off",
                    sc.gravity.g, res.limit.report().c_str(), res.dt, res.dt / res.limit.dt_limit,
                    res.limit.dt_limit, res.setup_seconds);

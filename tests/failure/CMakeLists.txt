@@ -25,3 +25,9 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_collapse.sh)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_collapse.sh ${PROJECT_SOURCE_DIR})
   set_tests_properties(failure_plot_collapse PROPERTIES LABELS unit TIMEOUT 120)
 endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_biaxial.sh)
+  add_test(NAME failure_plot_biaxial
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_biaxial.sh $<TARGET_FILE:mpsquake>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(failure_plot_biaxial PROPERTIES LABELS unit TIMEOUT 120)
+endif()
