@@ -12,6 +12,7 @@
 
 #include "mpsquake/sim/run.hpp"
 #include "mpsquake/sim/scene.hpp"
+#include "mpsquake/sim/simulation.hpp"
 
 using namespace mpsquake;
 
@@ -109,4 +110,19 @@ TEST_CASE("biaxial: with failure a peak, then the test stops after the deviator 
   CHECK(b.strain_at_peak > 0);
   CHECK(b.strain_at_peak < 0.2);  // stopped by peak_drop long before axial_strain_end
   CHECK(r.broken > 0);
+}
+
+TEST_CASE("biaxial: result() of the simulation object; save is refused, not silently partial",
+          "[biaxial]") {
+  simulation s(load_scene(case_file(), std::vector<std::string>{"lattice.D=0.2", "output.snapshot_dt_s=0"}));
+  while (s.step(2000)) {
+  }
+  s.finish();
+  CHECK(s.result().biaxial.enabled);
+  CHECK(s.result().biaxial.q_peak > 0);
+  const auto f = std::filesystem::temp_directory_path() / "mpsquake-biaxial-save.state";
+  simulation t(load_scene(case_file(), std::vector<std::string>{"lattice.D=0.2"}));
+  t.step(5);
+  CHECK_THROWS_WITH(t.save(f), Catch::Contains("not implemented for a biaxial scene"));
+  std::filesystem::remove(f);
 }
