@@ -128,10 +128,11 @@ struct typed_impl final : simulation::impl {
     const char* prec = sizeof(Real) == 8 ? "double" : "float";
     if constexpr (failure)
       std::fprintf(stderr,
-                   "mpsquake run: %s: %zu particles (%zu rigid table particles; %s, %s kernels, %u "
+                   "mpsquake run: %s: %zu particles (%zu rigid %s particles; %s, %s kernels, %u "
                    "threads), failure %s, damping %s, gravity %.4g m/s2\n  %s\n  dt = %.6g s (%.3f "
                    "of dt_limit %.6g s); setup %.1f s\n",
-                   sc.name.c_str(), res.particles, res.boundary_particles, prec, res.kernels.c_str(),
+                   sc.name.c_str(), res.particles, res.boundary_particles,
+                   sc.biaxial.enabled ? "platen" : "table", prec, res.kernels.c_str(),
                    ex->concurrency(), sc.failure.enabled ? "on" : "off", res.damped ? "on" : "off",
                    sc.gravity.g, res.limit.report().c_str(), res.dt, res.dt / res.limit.dt_limit,
                    res.limit.dt_limit, res.setup_seconds);
@@ -157,6 +158,7 @@ struct typed_impl final : simulation::impl {
     for (std::size_t r = 0; r < rec.size(); ++r)
       rpts.push_back({res.receivers.names[r], res.receivers.at[r].x, res.receivers.at[r].y});
     index_real();
+    if constexpr (failure) st.out_dir = dir->path();  // biaxial.csv
     out = detail::open_result_writer(sc, std::move(dir), m, res.kernels, ex->concurrency(), res.dt,
                                      res.limit.dt_limit, rpts, real, res.receivers.filter);
   }
@@ -383,6 +385,7 @@ struct typed_impl final : simulation::impl {
     res.broken = c.broken;
     res.contacts = c.contacts;
     res.contacts_formed = c.contacts_formed;
+    if constexpr (failure) st.finish(res, opt.progress);
   }
 
   // One pass of the loop: false when the run is over.
@@ -391,6 +394,11 @@ struct typed_impl final : simulation::impl {
       end_run(true);
       return false;
     }
+    if constexpr (failure)
+      if (st.done()) {  // a biaxial test past its peak
+        end_run(false);
+        return false;
+      }
     const double dt = res.dt;
     while (next_stage < stage_step.size() && stage_step[next_stage] == n) stage_report(n);
     const bool sample = n % per_sample == 0;
@@ -418,6 +426,11 @@ struct typed_impl final : simulation::impl {
   // Saved states (sim/simulation_state.cpp): the model, the solver, the
   // loop's per-receiver and per-stage state.
   void io_typed(detail::state_archive& a) override {
+    if constexpr (failure)
+      if (st.biaxial)  // its loading and samples (sim/biaxial_driver.hpp) are not in the archive
+        throw std::runtime_error(
+            "simulation::save / restore: not implemented for a biaxial scene ([biaxial]): its "
+            "loading state and samples are not saved");
     a.section("model");
     detail::io_model(a, m);
     a.section("solver");
@@ -478,7 +491,7 @@ struct typed_impl final : simulation::impl {
 
 template <class Real>
 std::unique_ptr<simulation::impl> make_impl(const scene& sc, const simulation_options& opt) {
-  if (sc.failure.enabled || sc.gravity.g > 0 || sc.container.enabled)
+  if (sc.failure.enabled || sc.gravity.g > 0 || sc.container.enabled || sc.biaxial.enabled)
     return std::make_unique<typed_impl<Real, failure_stepper<Real>>>(sc, opt);
   return std::make_unique<typed_impl<Real, elastic_stepper<Real>>>(sc, opt);
 }

@@ -13,6 +13,7 @@ _mpsquake_failure_test(test_failure_kernels unit 120)
 _mpsquake_failure_test(test_contacts unit 120)
 _mpsquake_failure_test(test_sliding_block verification 600)
 _mpsquake_failure_test(test_centrifuge verification 1200)
+_mpsquake_failure_test(test_biaxial verification 300)
 # The case as shipped (D = 0.5 m) is the hidden Catch test "[.long]" of
 # failure_test_centrifuge: 2.5e9 particle-steps, 8 to 20 minutes on the 2-core
 # machine, too long for CI; run it by hand:
@@ -23,4 +24,10 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_collapse.sh)
   add_test(NAME failure_plot_collapse
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_collapse.sh ${PROJECT_SOURCE_DIR})
   set_tests_properties(failure_plot_collapse PROPERTIES LABELS unit TIMEOUT 120)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_biaxial.sh)
+  add_test(NAME failure_plot_biaxial
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_biaxial.sh $<TARGET_FILE:mpsquake>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(failure_plot_biaxial PROPERTIES LABELS unit TIMEOUT 120)
 endif()
