@@ -94,7 +94,9 @@ void remove_run_files(const fs::path& dir, const std::vector<std::string>& names
 bool result_folder::is_run_file(const std::string& n) {
   static const char* const fixed[] = {"receivers.csv",      "result.h5",          "result.xmf",
                                       "receivers.csv.part", "result.h5.part",     "result.xmf.part",
-                                      "result.xmf.tmp",     "receivers.png",      "collapse_final.png"};
+                                      "result.xmf.tmp",     "receivers.png",      "collapse_final.png",
+                                      "biaxial.csv",        "biaxial.png",        "biaxial_band.png",
+                                      "biaxial_band_peak.png"};
   for (const char* f : fixed)
     if (n == f) return true;
   return ends_with(n, ".png") && (starts_with(n, "collapse_stage_") || starts_with(n, "snapshot_"));

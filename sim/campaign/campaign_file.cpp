@@ -253,7 +253,8 @@ struct reader {
         {"collapse_stage", campaign_metric::kind::collapse_stage},
         {"collapse_time", campaign_metric::kind::collapse_time},
         {"broken_bonds", campaign_metric::kind::broken_bonds},
-        {"nrmse", campaign_metric::kind::nrmse}};
+        {"nrmse", campaign_metric::kind::nrmse},
+        {"biaxial_peak", campaign_metric::kind::biaxial_peak}};
     std::vector<std::string> kind_names;
     for (auto& [k, v] : kinds) kind_names.push_back(k);
     {
@@ -271,7 +272,8 @@ struct reader {
       if (it == kinds.end()) t.bad("kind", "one of " + list_quoted(kind_names), in_quotes(k) + suggestion(k, kind_names));
       m.what = it->second;
       using K = campaign_metric::kind;
-      const bool at_receiver = m.what != K::collapse_stage && m.what != K::collapse_time && m.what != K::broken_bonds;
+      const bool at_receiver = m.what != K::collapse_stage && m.what != K::collapse_time && m.what != K::broken_bonds &&
+                               m.what != K::biaxial_peak;
       if (at_receiver) {
         m.receiver = t.string("receiver", "the receiver's name");
         const std::string comp = t.opt_string("component", "x, y or norm").value_or("norm");
@@ -551,6 +553,9 @@ campaign_spec load_campaign(const std::filesystem::path& file, const std::vector
       throw scene_error(key + ".kind: expected a metric the scene can give, got a collapse metric, but " +
                         spec.scene_file.string() + " has no collapse criterion over table stages ([collapse] and a "
                         "stepped-sine container.table_x)");
+    if (m.what == campaign_metric::kind::biaxial_peak && !base.biaxial.enabled)
+      throw scene_error(key + ".kind: expected a metric the scene can give, got biaxial_peak, but " +
+                        spec.scene_file.string() + " has no [biaxial] section");
     if (m.what == campaign_metric::kind::broken_bonds && !base.failure.enabled)
       throw scene_error(key + ".kind: expected a metric the scene can give, got broken_bonds, but " +
                         spec.scene_file.string() + " has failure.enabled = false");

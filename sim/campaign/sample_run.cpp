@@ -47,6 +47,7 @@ double metric_value(const campaign_metric& m, const simulation& s) {
         if (st.stage[k] == st.collapse_stage) return st.t_end[k];
       return NAN;
     case K::broken_bonds: return double(s.result().broken);
+    case K::biaxial_peak: return s.result().biaxial.enabled ? s.result().biaxial.q_peak / 1e3 : NAN;
     default: break;
   }
   const receiver_history& rh = s.receivers();
@@ -174,9 +175,17 @@ sample_result run_sample(const campaign_spec& spec, const campaign_sample& smp, 
     const bool stop_early = spec.early_stop && std::all_of(spec.metrics.begin(), spec.metrics.end(),
                                                            [](const campaign_metric& m) { return m.decided_at_collapse(); });
     auto last_ckpt = clock::now();
+    // a biaxial test's loading state is not in a saved state: it runs without checkpoints
+    bool can_save = !sim->scene_spec().biaxial.enabled;
     const auto save = [&] {
+      if (!can_save) return;
       std::filesystem::create_directories(ckpt.parent_path());
-      sim->save(ckpt);
+      try {
+        sim->save(ckpt);
+      } catch (const std::logic_error& e) {  // refused by the scene, not an I/O fault: no checkpoints for it
+        can_save = false;
+        std::fprintf(stderr, "campaign: sample %zu: no checkpoints (%s)\n", smp.index, e.what());
+      }
       last_ckpt = clock::now();
     };
     // chunks end at multiples of chunk_steps of the run, wherever it was resumed

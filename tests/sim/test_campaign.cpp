@@ -95,6 +95,14 @@ TEST_CASE("content hash: the resolved scene decides it, not how it was written",
     CHECK(scene_content_hash(load_scene(f, std::vector<std::string>{"lattice.D=2", o})) != h);
 }
 
+TEST_CASE("content hash: every field of a biaxial scene decides it", "[campaign]") {
+  const fs::path f = src / "cases/biaxial.toml";
+  const std::string h = scene_content_hash(load_scene(f));
+  for (const char* o : {"biaxial.confining_kPa=101", "biaxial.width_m=2.2", "biaxial.strain_rate_per_s=0.04",
+                        "biaxial.axial_strain_end=0.05", "biaxial.peak_drop=0.3"})
+    CHECK(scene_content_hash(load_scene(f, std::vector<std::string>{o})) != h);
+}
+
 TEST_CASE("campaign file: a grid expands first parameter slowest, each sample with its hash", "[campaign]") {
   const fs::path dir = fs::temp_directory_path() / "mpsq-test-campaign";
   const auto f = write(dir, "grid.toml", head() + "[[parameters]]\nkey = \"materials.soil.cohesion_kPa\"\nname = \"c\"\n"

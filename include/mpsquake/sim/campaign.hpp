@@ -58,6 +58,7 @@ struct campaign_metric {
     collapse_time,          ///< end time of the collapse stage (s; NaN when it stood)
     broken_bonds,           ///< bonds broken at the end of the run
     nrmse,                  ///< |a - a_ref| / |a_ref| against a column of a reference CSV
+    biaxial_peak,           ///< a biaxial scene's peak deviator q_peak = sigma1 - sigma3 (kPa)
   };
   std::string name;
   kind what = kind::peak_displacement;
