@@ -132,12 +132,8 @@ void io_scene(state_archive& a, scene& sc) {
   a.pod(sc.collapse.threshold_m);
   a.vec(sc.collapse.stage_end_s);
   a.vec(sc.collapse.stage_amplitude);
-  // a biaxial scene is refused by save (its loading is not archived), but its
-  // fields are the scene's: the campaigns' content hash reads them here
-  biaxial_spec& b = sc.biaxial;
-  a.flag(b.enabled);
-  for (double* x : {&b.width, &b.confining, &b.strain_rate, &b.axial_strain_end, &b.confine_s, &b.ramp_s, &b.peak_drop})
-    a.pod(*x);
+  // [biaxial] is not here: save refuses a biaxial scene (its loading state is
+  // not archived); the campaigns' content hash adds its fields itself
 }
 
 template <class Real>
@@ -217,8 +213,8 @@ namespace {
 // The header: magic, version, a byte-order mark, the payload's size and its
 // 64-bit FNV-1a hash.
 constexpr char magic[8] = {'M', 'P', 'S', 'Q', 'S', 'A', 'V', 'E'};
-constexpr std::uint32_t format_version = 5;  // 2: receiver radius and filter; 3: rayleigh.form;
-                                             // 4: lattice.surface_correction; 5: [biaxial]
+constexpr std::uint32_t format_version = 4;  // 2: receiver radius and filter; 3: rayleigh.form;
+                                             // 4: lattice.surface_correction
 constexpr std::uint32_t byte_order = 0x01020304;
 constexpr std::size_t header_bytes = 32;
 

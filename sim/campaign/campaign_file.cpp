@@ -493,6 +493,13 @@ std::string scene_content_hash(const scene& sc) {
   copy.name.clear();
   detail::state_archive a;
   detail::io_scene(a, copy);
+  // a biaxial test's fields (not in a saved state: such scenes are not saved),
+  // only when it is one, so that the other scenes keep their hashes
+  if (copy.biaxial.enabled) {
+    biaxial_spec& b = copy.biaxial;
+    for (double* x : {&b.width, &b.confining, &b.strain_rate, &b.axial_strain_end, &b.confine_s, &b.ramp_s, &b.peak_drop})
+      a.pod(*x);
+  }
   return sha256_hex(std::string("mpsquake " MPSQUAKE_VERSION "\n") + a.bytes(), 32);
 }
 

@@ -83,7 +83,7 @@ TEST_CASE("content hash: the resolved scene decides it, not how it was written",
   CHECK(h.size() == 32);
   // the same value written another way, and the same key by another path
   CHECK(scene_content_hash(load_scene(f, std::vector<std::string>{"lattice.D=2.0"})) == h);
-  CHECK(scene_content_hash(load_scene(f, std::vector<std::string>{"lattice.D=2", "materials.0.cohesion_kPa=400"})) == h);
+  CHECK(scene_content_hash(load_scene(f, std::vector<std::string>{"lattice.D=2", "materials.0.friction_deg=30"})) == h);
   // a comment in the file
   std::ifstream in(f);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

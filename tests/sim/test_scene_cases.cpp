@@ -116,7 +116,7 @@ TEST_CASE("cases/centrifuge-collapse.toml is the shared case at prototype scale"
   CHECK(m.lambda == ref.lambda);
   CHECK(m.mu == 60e6);
   CHECK(m.damping == 0.05);
-  CHECK(m.cohesion == 400e3);  // the hand-chosen micro strength of the case file
+  CHECK(m.cohesion == 361.73272228692639e3);  // the calibrated micro strength of the case file (issue 17)
   CHECK(m.friction_deg == 30);
   CHECK(p.f1_hz == 1);
   CHECK(p.f2_hz == 5);
