@@ -2,7 +2,7 @@
 # mpsquake campaign end to end (CTest cli_campaign, about a minute on 2 cores):
 #  - a grid of 6 centrifuge samples (D = 2 m, early stop, checkpoints every
 #    0.2 s) run once: the reference store;
-#  - killed with SIGKILL at three random moments and resumed each time, stopped
+#  - killed with SIGKILL at once and at three random moments and resumed each time, stopped
 #    with SIGINT once (exit 130) and resumed, run as 2 shards and merged, and
 #    (built with MPI) on 3 MPI ranks: every store holds the reference's rows
 #    (tests/cli/campaign_rows.py: all columns but wall time, host, dates);
@@ -72,16 +72,18 @@ same() {  # same NAME DIR: the store's rows are the reference's
 
 # SIGKILL at random moments, then resume
 RANDOM=${CAMPAIGN_SEED:-$$}
-for k in 1 2 3; do
-  delay=$(awk -v r=$RANDOM -v w=$(awk -v a=$t0 -v b=$t1 'BEGIN{print b-a}') 'BEGIN{printf "%.2f", 0.2 + (r / 32767) * 0.8 * w}')
+for k in 1 2 3 4; do
+  # the first kill comes before the store or a checkpoint can exist; the others at random moments
+  delay=$(awk -v k=$k -v r=$RANDOM -v w=$(awk -v a=$t0 -v b=$t1 'BEGIN{print b-a}') \
+            'BEGIN{printf "%.2f", k == 1 ? 0.02 : 0.2 + (r / 32767) * 0.8 * w}')
   rm -rf kill
   "$EXE" campaign grid.toml --out kill --quiet > /dev/null 2>&1 &
   pid=$!
   sleep "$delay"
   kill -9 $pid 2>/dev/null || true
   wait $pid 2>/dev/null || true
-  before=$($ROWS kill/campaign.sqlite 2>/dev/null | grep -c "'done'" || true)
-  ck=$(ls kill/checkpoints 2>/dev/null | wc -l)
+  before=$( ($ROWS kill/campaign.sqlite 2>/dev/null || true) | grep -c "'done'" || true)
+  ck=$( (ls kill/checkpoints 2>/dev/null || true) | wc -l)
   "$EXE" campaign grid.toml --out kill --quiet > kill.log 2>&1 || { cat kill.log; fail "resume after kill -9 at $delay s"; }
   same kill$k kill
   echo "ok: kill -9 at $delay s ($before done, $ck checkpoints left), resumed: the reference's rows"
@@ -91,7 +93,7 @@ done
 rm -rf int
 "$EXE" campaign grid.toml --out int --quiet > int.log 2>&1 &
 pid=$!
-sleep 1.5
+sleep "$(awk -v a=$t0 -v b=$t1 'BEGIN{printf "%.2f", 0.4 * (b - a)}')"  # part way, on any machine
 kill -INT $pid
 rc=0
 wait $pid || rc=$?
