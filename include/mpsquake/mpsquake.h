@@ -65,7 +65,12 @@ typedef enum mpsq_status {
   MPSQ_ERR_STATE = 5,     /**< not allowed now (e.g. the run is over, the handle has no scene) */
   MPSQ_ERR_UNSTABLE = 6,  /**< the run became unstable (the message says where) */
   MPSQ_ERR_MEMORY = 7,    /**< out of memory */
-  MPSQ_ERR_INTERNAL = 8   /**< any other failure inside the library */
+  MPSQ_ERR_INTERNAL = 8,  /**< any other failure inside the library */
+  /* not codes: they make every int a valid value of the type in C++, so that
+     the library can refuse a wrong value a C caller passes (no undefined
+     behaviour in reading it; found by UBSan) */
+  MPSQ_STATUS_MIN_ENUM_ = -0x7fffffff - 1,
+  MPSQ_STATUS_MAX_ENUM_ = 0x7fffffff
 } mpsq_status;
 
 /** The version of the library actually loaded (MPSQ_VERSION's encoding). */
@@ -217,7 +222,11 @@ MPSQ_API mpsq_status mpsq_state(const mpsq_sim* s, mpsq_state_view* out);
 /** The fields mpsq_copy_field copies. */
 typedef enum mpsq_field {
   MPSQ_FIELD_UX = 0, MPSQ_FIELD_UY, MPSQ_FIELD_THETA, MPSQ_FIELD_VX, MPSQ_FIELD_VY,
-  MPSQ_FIELD_X0, MPSQ_FIELD_Y0
+  MPSQ_FIELD_X0, MPSQ_FIELD_Y0,
+  /* not fields: every int is a valid value of the type in C++, so that a
+     wrong one is refused with MPSQ_ERR_ARGUMENT, not undefined (UBSan) */
+  MPSQ_FIELD_MIN_ENUM_ = -0x7fffffff - 1,
+  MPSQ_FIELD_MAX_ENUM_ = 0x7fffffff
 } mpsq_field;
 /** Copies one field into the host's array `dst` of exactly `len` = particle
  *  count doubles, in identity order (dst[id]): for hosts that own their

@@ -468,6 +468,7 @@ MPSQ_API const char* mpsq_status_name(mpsq_status s) {
     case MPSQ_ERR_UNSTABLE: return "MPSQ_ERR_UNSTABLE";
     case MPSQ_ERR_MEMORY: return "MPSQ_ERR_MEMORY";
     case MPSQ_ERR_INTERNAL: return "MPSQ_ERR_INTERNAL";
+    default: break;  // the MIN/MAX_ENUM_ sentinels and any other int
   }
   return "unknown mpsq_status";
 }
