@@ -24,22 +24,6 @@ bool launched_by_mpirun() {
 
 namespace {
 
-void parse_shard(const std::string& s, int& k, int& n) {
-  const auto slash = s.find('/');
-  char* e1 = nullptr;
-  char* e2 = nullptr;
-  if (slash != std::string::npos) {
-    const std::string a = s.substr(0, slash), b = s.substr(slash + 1);
-    k = int(std::strtol(a.c_str(), &e1, 10));
-    n = int(std::strtol(b.c_str(), &e2, 10));
-    if (!a.empty() && !b.empty() && *e1 == '\0' && *e2 == '\0' && n >= 1 && k >= 1 && k <= n && n <= 100000) {
-      --k;
-      return;
-    }
-  }
-  throw std::runtime_error("--shard " + s + ": expected k/N with 1 <= k <= N (e.g. --shard 2/8)");
-}
-
 }  // namespace
 
 int campaign_command(const campaign_cli& c, int argc, char** argv) {
@@ -89,7 +73,7 @@ int campaign_command(const campaign_cli& c, int argc, char** argv) {
   o.stop = c.stop;
   o.limit = c.limit;
   o.retry_failed = c.retry_failed;
-  if (!c.shard.empty()) parse_shard(c.shard, o.shard, o.shards);
+  if (!c.shard.empty()) parse_shard(c.shard, o.shard, o.shards, "--shard ");
   campaign_summary sum;
 #ifdef MPSQUAKE_MPI
   if (launched_by_mpirun()) {

@@ -28,6 +28,7 @@
 #include <condition_variable>
 #include <functional>
 #include <cstdio>
+#include <cstdlib>
 #include <mutex>
 #include <sqlite3.h>
 #include <thread>
@@ -185,6 +186,22 @@ std::vector<const campaign_sample*> detail::samples_to_run(const campaign_spec& 
                    [](const campaign_sample* a, const campaign_sample* b) { return a->particle_steps > b->particle_steps; });
   if (opt.limit && todo.size() > opt.limit) todo.resize(opt.limit);
   return todo;
+}
+
+void parse_shard(const std::string& text, int& shard, int& shards, const std::string& what) {
+  const auto slash = text.find('/');
+  if (slash != std::string::npos) {
+    const std::string a = text.substr(0, slash), b = text.substr(slash + 1);
+    char* e1 = nullptr;
+    char* e2 = nullptr;
+    const long k = std::strtol(a.c_str(), &e1, 10), n = std::strtol(b.c_str(), &e2, 10);
+    if (!a.empty() && !b.empty() && *e1 == '\0' && *e2 == '\0' && n >= 1 && k >= 1 && k <= n && n <= 100000) {
+      shard = int(k - 1);
+      shards = int(n);
+      return;
+    }
+  }
+  throw std::invalid_argument(what + text + ": expected k/N with 1 <= k <= N (e.g. 2/8)");
 }
 
 bool in_shard(const campaign_sample& s, int shard, int shards) noexcept {

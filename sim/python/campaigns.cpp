@@ -116,13 +116,7 @@ void bind_campaigns(py::module_& m) {
         o.progress = progress;
         o.limit = limit;
         o.retry_failed = retry_failed;
-        if (!shard.empty()) {
-          const auto slash = shard.find('/');
-          o.shard = std::stoi(shard.substr(0, slash)) - 1;
-          o.shards = std::stoi(shard.substr(slash + 1));
-          if (o.shards < 1 || o.shard < 0 || o.shard >= o.shards)
-            throw std::invalid_argument("shard " + shard + ": expected 'k/N' with 1 <= k <= N");
-        }
+        if (!shard.empty()) parse_shard(shard, o.shard, o.shards);
         const campaign_summary sum = interruptible([&](std::atomic<bool>& stop) {
           o.stop = &stop;
           return run_campaign(spec, o);

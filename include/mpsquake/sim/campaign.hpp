@@ -212,6 +212,10 @@ std::size_t campaign_report(const std::filesystem::path& dir, const std::filesys
 std::size_t campaign_merge(const campaign_spec& spec, const std::vector<std::filesystem::path>& shards,
                            const std::filesystem::path& out);
 
+/// Reads "k/N" (1 <= k <= N <= 100000) into shard = k - 1 and shards = N;
+/// a std::invalid_argument naming `what` (the option) and the text otherwise.
+void parse_shard(const std::string& text, int& shard, int& shards, const std::string& what = "shard ");
+
 /// Samples with index % shards == shard (the samples of `--shard k/N`, k = shard + 1).
 bool in_shard(const campaign_sample& s, int shard, int shards) noexcept;
 
