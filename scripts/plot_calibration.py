@@ -30,8 +30,12 @@ def main():
     if not rows:
         sys.exit("plot_calibration: no evaluations")
     cols = list(rows[0].keys())
-    unknowns = cols[2:cols.index("status") - 1]
-    metric = cols[cols.index("status") - 1]
+    if "macro_cohesion_kPa" in cols:  # a macro-strength target: the misfit, then the fitted c', phi'
+        metric = "misfit"
+        unknowns = cols[2:cols.index(metric)]
+    else:
+        unknowns = cols[2:cols.index("status") - 1]
+        metric = cols[cols.index("status") - 1]
     fig, axes = plt.subplots(2, 1, figsize=(7, 6.5), height_ratios=[3, 2])
     ax = axes[0]
     if len(unknowns) == 1:
@@ -53,6 +57,16 @@ def main():
         a = re.search(r'^"[^"]+" = ([^ ]+)', ans, re.M)
         if a and a.group(1) != "nan":
             ax.axvline(float(a.group(1)), color="tab:green", lw=1.5, label=f"answer {float(a.group(1)):.4g}")
+        if metric == "misfit":  # each point's fitted envelope beside it
+            for r in rows:
+                if r[metric] != "nan":
+                    ax.annotate(f"{float(r['macro_cohesion_kPa']):.0f} kPa, {float(r['macro_friction_deg']):.1f}\u00b0",
+                                (float(r[u]), float(r[metric])), fontsize=6, xytext=(3, 3),
+                                textcoords="offset points", color="0.35")
+            t = re.search(r"target_cohesion_kPa = ([^\s]+)\s*target_friction_deg = ([^\s]+)", ans)
+            if t:
+                ax.set_title(f"target c' = {float(t.group(1)):.4g} kPa, phi' = {float(t.group(2)):.4g} deg "
+                             "(labels: each point's fitted c', phi')", fontsize=8)
         xs = [float(r[u]) for r in rows]
         if min(xs) > 0 and max(xs) / min(xs) > 5:
             ax.set_xscale("log")

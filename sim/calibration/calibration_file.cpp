@@ -1,5 +1,6 @@
 // sim/calibration/calibration_file.cpp: reading calibration files
 // (docs/calibration.md), with the scene reader's messages.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -81,10 +82,45 @@ void read_unknowns(const ctx& c, const table_in& root, std::set<std::string>& na
   }
 }
 
+// target.macro_strength = {cohesion_kPa, friction_deg}, confining_kPa = [...]:
+// the scene is a biaxial test run at each confining pressure
+void read_macro_target(const ctx& c, const table_in& t, calibration_spec& spec) {
+  for (const char* other : {"collapse_stage", "metric", "value", "minimise"})
+    if (t.has(other)) t.bad(other, "nothing beside macro_strength", other);
+  const table_in m(c, t.table("macro_strength", "a table {cohesion_kPa = c', friction_deg = phi'}"),
+                   t.key("macro_strength"), "target.macro_strength", {"cohesion_kPa", "friction_deg"});
+  spec.macro_cohesion_kPa = m.number("cohesion_kPa", "the macro cohesion c' (kPa, > 0)");
+  if (!(spec.macro_cohesion_kPa > 0 && spec.macro_cohesion_kPa <= 1e7))
+    m.bad("cohesion_kPa", "the macro cohesion c' in (0, 1e7] kPa", num(spec.macro_cohesion_kPa));
+  spec.macro_friction_deg = m.number("friction_deg", "the macro friction angle phi' (degrees)");
+  if (!(spec.macro_friction_deg >= 0 && spec.macro_friction_deg < 90))
+    m.bad("friction_deg", "the macro friction angle phi' in [0, 90) degrees", num(spec.macro_friction_deg));
+  spec.confining_kPa = {50, 100, 200, 400};
+  if (const toml::array* a = t.opt_array("confining_kPa", "an array of confining pressures (kPa)")) {
+    spec.confining_kPa.clear();
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const auto v = a->get(i)->value<double>();
+      if (!v || !(*v >= 0 && *v <= 1e6) ||
+          std::find(spec.confining_kPa.begin(), spec.confining_kPa.end(), *v) != spec.confining_kPa.end())
+        fail(c, a->get(i), elem(t.key("confining_kPa"), i), "a confining pressure in [0, 1e6] kPa, not repeated",
+             describe(*a->get(i)));
+      spec.confining_kPa.push_back(*v);
+    }
+    if (spec.confining_kPa.size() < 2)
+      t.bad("confining_kPa", "at least two confining pressures (an envelope needs two Mohr circles)",
+            std::to_string(spec.confining_kPa.size()));
+  }
+  spec.target = calibration_spec::target_kind::macro_strength;
+  spec.metric.name = "biaxial_peak";
+  spec.metric.what = campaign_metric::kind::biaxial_peak;
+}
+
 void read_target(const ctx& c, const table_in& root, std::set<std::string>& names, calibration_spec& spec) {
   const table_in t(c, root.table("target", "the [target] table"), "target", "[target]",
-                   {"collapse_stage", "metric", "value", "minimise"});
-  if (t.has("collapse_stage")) {
+                   {"collapse_stage", "metric", "value", "minimise", "macro_strength", "confining_kPa"});
+  if (t.has("macro_strength")) {
+    read_macro_target(c, t, spec);
+  } else if (t.has("collapse_stage")) {
     const double k = t.number("collapse_stage", "the stage to collapse in (an integer >= 1)");
     if (k < 1 || k != std::floor(k)) t.bad("collapse_stage", "the stage to collapse in (an integer >= 1)", num(k));
     for (const char* other : {"metric", "value", "minimise"})
@@ -124,6 +160,14 @@ void check_against_scene(const ctx& c, const calibration_spec& spec) {
                    [&](const receiver_spec& r) { return r.name == spec.metric.receiver; }))
     throw scene_error(c.source + ": target.metric.receiver: expected a receiver of " + spec.scene_file.string() +
                       ", got " + in_quotes(spec.metric.receiver));
+  if (spec.target == calibration_spec::target_kind::macro_strength && !base.biaxial.enabled)
+    throw scene_error(c.source + ": target.macro_strength: expected a biaxial scene (a [biaxial] section), but " +
+                      spec.scene_file.string() + " has none");
+  if (spec.target == calibration_spec::target_kind::macro_strength)
+    for (const auto& u : spec.unknowns)
+      if (u.key == "biaxial.confining_kPa")
+        throw scene_error(c.source + ": unknowns: expected scene keys other than biaxial.confining_kPa (the "
+                          "target's confining_kPa sets it), got biaxial.confining_kPa");
   if (spec.metric.decided_at_collapse() && (base.collapse.receiver.empty() || base.collapse.stage_end_s.empty()))
     throw scene_error(c.source + ": target: expected a target the scene can give, got a collapse target, but " +
                       spec.scene_file.string() + " has no collapse criterion over table stages");

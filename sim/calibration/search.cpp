@@ -23,6 +23,7 @@
 #include <set>
 #include <sstream>
 
+#include "mpsquake/sim/biaxial.hpp"
 #include "mpsquake/sim/calibration.hpp"
 #include "mpsquake/sim/scene.hpp"
 
@@ -65,6 +66,12 @@ class evaluator {
       p.name = u.name;
       cs_.parameters.push_back(p);
     }
+    if (macro()) {  // each test's sigma3 is a column of the store too
+      campaign_parameter p;
+      p.key = "biaxial.confining_kPa";
+      p.name = "confining_kPa";
+      cs_.parameters.push_back(p);
+    }
     cs_.metrics = {spec.metric};
     cs_.early_stop = true;
     cs_.checkpoint_s = spec.checkpoint_s;
@@ -78,11 +85,15 @@ class evaluator {
   /// a sample is unstable or failed).
   std::vector<double> run(const std::string& stage, const std::vector<std::vector<double>>& xs) {
     // each point's ensemble: its members at x (1 + jitter (2 j / (n - 1) - 1)), j = 0 .. n - 1
-    const std::size_t n = std::max<std::size_t>(1, spec_.ensemble);
+    // (a macro-strength point's members: one biaxial test per confining
+    // pressure and ensemble member, member j at sigma3 number j % nc)
+    const std::size_t ne = std::max<std::size_t>(1, spec_.ensemble), nc = macro() ? spec_.confining_kPa.size() : 1;
+    const std::size_t n = ne * nc;
     std::vector<std::size_t> batch;  // positions in cs_.expanded (which grows), n per point
     for (const auto& x : xs)
       for (std::size_t j = 0; j < n; ++j) {
-        const double f = n == 1 ? 1.0 : 1.0 + spec_.jitter * (2.0 * double(j) / double(n - 1) - 1.0);
+        const std::size_t je = j / nc;
+        const double f = ne == 1 ? 1.0 : 1.0 + spec_.jitter * (2.0 * double(je) / double(ne - 1) - 1.0);
         std::vector<std::string> over = spec_.scene_overrides, values;
         if (stage == "coarse") over.insert(over.end(), spec_.coarse_overrides.begin(), spec_.coarse_overrides.end());
         std::string what = stage;
@@ -90,6 +101,11 @@ class evaluator {
           const auto& u = spec_.unknowns[k];
           values.push_back(num_text(std::clamp(x[k] * f, u.min, u.max)));
           over.push_back(u.key + "=" + values.back());
+          what += " " + over.back();
+        }
+        if (macro()) {
+          values.push_back(num_text(spec_.confining_kPa[j % nc]));
+          over.push_back("biaxial.confining_kPa=" + values.back());
           what += " " + over.back();
         }
         cs_.expanded.push_back(resolve_sample(cs_, cs_.expanded.size(), over, values, what));
@@ -125,26 +141,28 @@ class evaluator {
       e.stage = stage;
       e.x = xs[i];
       e.from_store = true;
-      std::vector<double> ms;  // the members' metrics, in the metric's order
+      std::vector<double> ms;  // the members' metrics, in the metric's order (macro: all, in member order)
       std::size_t done = 0;
       for (std::size_t j = 0; j < n; ++j) {
         const campaign_sample& s = cs_.expanded[batch[i * n + j]];
         const stored_sample& r = stored_.at(s.hash);
         const double m = r.status == sample_status::done ? r.metrics.at(0) : NAN;
-        if (r.status == sample_status::done) {
-          ++done;
-          ms.push_back(order_(m));
-        }
+        if (r.status == sample_status::done) ++done;
+        if (r.status == sample_status::done || macro()) ms.push_back(order_(m));
         e.members += (j ? " " : "") + (r.status == sample_status::done ? short_num(m) : std::string(status_name(r.status)));
         e.from_store = e.from_store && stored_before_.count(s.hash) > 0;
         e.wall_s += r.wall_s;
         e.particle_steps += r.particle_steps;
         e.early_stop = e.early_stop || r.early_stop;
       }
-      // the median member (the lower middle one of an even count); NaN unless most members finished
-      std::sort(ms.begin(), ms.end());
-      e.status = 2 * done > n ? "done" : "failed";
-      e.metric = e.status == "done" ? unorder_(ms[(ms.size() - 1) / 2]) : NAN;
+      if (macro()) {
+        macro_misfit(e, ms, nc);
+      } else {
+        // the median member (the lower middle one of an even count); NaN unless most members finished
+        std::sort(ms.begin(), ms.end());
+        e.status = 2 * done > n ? "done" : "failed";
+        e.metric = e.status == "done" ? unorder_(ms[(ms.size() - 1) / 2]) : NAN;
+      }
       evaluations.push_back(e);
       out.push_back(e.metric);
       std::string x;
@@ -166,6 +184,55 @@ class evaluator {
   std::vector<calibration_evaluation> evaluations;
 
  private:
+  bool macro() const { return spec_.target == calibration_spec::target_kind::macro_strength; }
+
+  // A macro-strength point from its tests' peak deviators (kPa, member j
+  // at confining pressure j % nc; NaN: not finished): at each confining
+  // pressure q is the median of the ensemble's members; the envelope fitted
+  // to those q gives c' and phi', and the misfit is the RMS relative
+  // difference sqrt(mean(((q_fit - q_target) / q_target)^2)) between the
+  // fitted envelope's peaks and the target envelope's at the tests'
+  // confining pressures (so the scatter of the tests about their own line,
+  // the fit's residual, does not count; where no envelope fits, peaks that
+  // fall with sigma3, the tests' q stand for q_fit). NaN unless, at every
+  // confining pressure, most members finished.
+  void macro_misfit(calibration_evaluation& e, const std::vector<double>& members, std::size_t nc) const {
+    e.status = "done";
+    e.metric = NAN;
+    std::vector<double> q(nc);
+    for (std::size_t k = 0; k < nc; ++k) {
+      std::vector<double> m;
+      for (std::size_t j = k; j < members.size(); j += nc)
+        if (!std::isnan(members[j])) m.push_back(members[j]);
+      std::sort(m.begin(), m.end());
+      if (2 * m.size() <= members.size() / nc) e.status = "failed";
+      else q[k] = m[(m.size() - 1) / 2];
+    }
+    if (e.status != "done") return;
+    e.macro_q_kPa = q;
+    std::vector<double> s3, qp;
+    for (std::size_t k = 0; k < nc; ++k) {
+      s3.push_back(1e3 * spec_.confining_kPa[k]);
+      qp.push_back(1e3 * q[k]);
+    }
+    bool fitted = false;
+    try {
+      const mohr_coulomb_fit f = fit_mohr_coulomb(s3, qp);
+      e.macro_cohesion_kPa = f.cohesion / 1e3;
+      e.macro_friction_deg = f.friction_deg;
+      fitted = true;
+    } catch (const std::invalid_argument&) {
+    }
+    double sum = 0;
+    for (std::size_t k = 0; k < nc; ++k) {
+      const double qt = mohr_coulomb_q_peak(1e3 * spec_.macro_cohesion_kPa, spec_.macro_friction_deg, s3[k]);
+      const double qf = fitted ? mohr_coulomb_q_peak(1e3 * e.macro_cohesion_kPa, e.macro_friction_deg, s3[k]) : qp[k];
+      sum += ((qf - qt) / qt) * ((qf - qt) / qt);
+    }
+    e.metric = std::sqrt(sum / double(nc));
+  }
+
+
   std::function<double(double)> order_, unorder_;
   const calibration_spec& spec_;
   const calibration_options& opt_;
@@ -175,7 +242,8 @@ class evaluator {
 };
 
 double to_u(const calibration_unknown& u, double x) { return u.log ? std::log(x) : x; }
-double from_u(const calibration_unknown& u, double v) { return u.log ? std::exp(v) : v; }
+// (clamped: exp(log(max)) may round above max)
+double from_u(const calibration_unknown& u, double v) { return std::clamp(u.log ? std::exp(v) : v, u.min, u.max); }
 
 // One end of the target interval between the points classified "below" and "above".
 struct bracket {
@@ -377,6 +445,7 @@ double objective(unsigned n, const double* z, double*, void* data) {
   }
   const double m = c->ev->run("fine", {x}).at(0);
   double f = std::isnan(m) ? 1e30 : m;
+  if (c->spec->target == calibration_spec::target_kind::macro_strength) f = std::isnan(m) ? 1e30 : m * m;
   if (c->spec->target == calibration_spec::target_kind::match) {
     const double scale = c->spec->value != 0 ? std::abs(c->spec->value) : 1.0;
     f = std::isnan(m) ? 1e30 : ((m - c->spec->value) / scale) * ((m - c->spec->value) / scale);
@@ -415,7 +484,8 @@ calibration_result run_calibration(const calibration_spec& spec, const calibrati
   evaluator ev(spec, opt);
   calibration_result res;
   try {
-    const bool one = spec.unknowns.size() == 1 && spec.target != calibration_spec::target_kind::minimise;
+    const bool one = spec.unknowns.size() == 1 && (spec.target == calibration_spec::target_kind::collapse_stage ||
+                                                   spec.target == calibration_spec::target_kind::match);
     if (one) bracketing(spec, opt, ev, res);
     else optimise(spec, ev, res);
   } catch (const evaluator::stopped_error&) {

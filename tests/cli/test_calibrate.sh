@@ -9,6 +9,8 @@
 #  - NLopt (BOBYQA) minimising an NRMSE in two unknowns: a block's shear
 #    modulus and damping recovered from the receivers.csv of a run with
 #    known values (300 MPa, 4 %);
+#  - a macro-strength target (c', phi') of the biaxial test at D = 0.2 m:
+#    met, the answer's envelope and misfit recomputed from the store's rows;
 #  - bad calibration files refused naming the file and key.
 #   test_calibrate.sh MPSQUAKE_EXE SOURCE_DIR
 set -euo pipefail
@@ -124,6 +126,79 @@ assert abs(G / 300 - 1) < 0.01 and abs(h / 4 - 1) < 0.03, (G, h)
 print(f"ok: NLopt recovered G = {G:.5g} MPa (300), h = {h:.4g} % (4) in {a['cost']['evaluations']} evaluations")
 PY
 
+# a macro-strength target: the micro cohesion of the biaxial test at D = 0.2 m
+# (10 x 20 particles, about 1 s an envelope) whose fitted envelope is the
+# one of a reference run at micro c = 100 kPa (phi 30 deg)
+cat > env.toml <<TOML
+[campaign]
+scene = "$SRC/cases/biaxial.toml"
+set = ["lattice.D=0.2"]
+design = "grid"
+[[parameters]]
+key = "biaxial.confining_kPa"
+name = "confining_kPa"
+values = [50, 100, 200, 400]
+[[metrics]]
+name = "q"
+kind = "biaxial_peak"
+TOML
+"$EXE" campaign env.toml --out env --quiet > env.log 2>&1 || { cat env.log; fail "reference envelope"; }
+read -r TC TP < <(/usr/bin/python3 - <<'PY'
+import math, sqlite3
+rows = sorted(sqlite3.connect("env/campaign.sqlite").execute("select confining_kPa, q from samples"))
+s = [a + q / 2 for a, q in rows]; t = [q / 2 for _, q in rows]
+ms, mt = sum(s) / 4, sum(t) / 4
+b = sum((x - ms) * (y - mt) for x, y in zip(s, t)) / sum((x - ms) ** 2 for x in s)
+print(f"{(mt - b * ms) / math.cos(math.asin(b)):.10g} {math.degrees(math.asin(b)):.10g}")
+PY
+)
+cat > macro.toml <<TOML
+[calibration]
+scene = "$SRC/cases/biaxial.toml"
+set = ["lattice.D=0.2"]
+rel_tol = 0.02
+max_evaluations = 25
+[[unknowns]]
+key = "materials.soil.cohesion_kPa"
+name = "c"
+min = 40
+max = 400
+log = true
+[target]
+macro_strength = { cohesion_kPa = $TC, friction_deg = $TP }
+confining_kPa = [50, 100, 200, 400]
+TOML
+rc=0
+"$EXE" calibrate macro.toml --out macro > macro.log 2>&1 || rc=$?
+[[ $rc -eq 0 ]] || { cat macro.log; fail "macro-strength calibration: exit $rc"; }
+/usr/bin/python3 - "$TC" "$TP" <<'PY' || { cat macro.log; fail "macro-strength calibration: results"; }
+import csv, math, sqlite3, sys, tomllib
+tc, tp = float(sys.argv[1]), float(sys.argv[2])
+a = tomllib.load(open("macro/answer.toml", "rb"))
+c, m = a["answer"]["c"], a["macro"]
+rows = list(csv.DictReader(open("macro/calibration.csv")))
+db = sqlite3.connect("macro/campaign.sqlite")
+assert db.execute("select count(*) from samples where status = 'done'").fetchone()[0] == 4 * len(rows)
+# the answer's envelope and misfit, recomputed from its four rows of the store
+q = dict(db.execute("select confining_kPa, biaxial_peak from samples where c = ?", (c,)).fetchall())
+assert sorted(q) == [50, 100, 200, 400], q
+s3 = sorted(q); s = [x + q[x] / 2 for x in s3]; t = [q[x] / 2 for x in s3]
+ms, mt = sum(s) / 4, sum(t) / 4
+b = sum((x - ms) * (y - mt) for x, y in zip(s, t)) / sum((x - ms) ** 2 for x in s)
+phi = math.asin(b); coh = (mt - b * ms) / math.cos(phi)
+assert abs(coh / m["cohesion_kPa"] - 1) < 1e-9 and abs(math.degrees(phi) - m["friction_deg"]) < 1e-9, (coh, m)
+qp = lambda c, p, x: 2 * (c * math.cos(math.radians(p)) + x * math.sin(math.radians(p))) / (1 - math.sin(math.radians(p)))
+mis = math.sqrt(sum(((qp(coh, math.degrees(phi), x) - qp(tc, tp, x)) / qp(tc, tp, x)) ** 2 for x in s3) / 4)
+assert abs(mis - m["misfit"]) < 1e-6 * max(mis, 1e-3) + 1e-9 and mis <= 0.02, (mis, m["misfit"])
+assert [q[x] for x in s3] == m["q_peak_kPa"] or all(abs(u / v - 1) < 1e-9 for u, v in zip([q[x] for x in s3], m["q_peak_kPa"]))
+best = min(float(r["misfit"]) for r in rows)
+assert abs(best - m["misfit"]) <= 1e-6 * best + 1e-9, (best, m["misfit"])
+print(f"ok: macro strength c' = {coh:.4g} kPa, phi' = {math.degrees(phi):.4g} deg (target {tc:.4g}, {tp:.4g}) "
+      f"at micro c = {c:.4g} kPa, misfit {mis:.3g}, {len(rows)} evaluations of 4 tests")
+PY
+"$EXE" calibrate macro.toml --out macro > macro2.log 2>&1 || { cat macro2.log; fail "macro rerun"; }
+grep -q "(0 run now" macro2.log || { cat macro2.log; fail "the macro rerun ran evaluations again"; }
+
 # bad files
 bad() {
   printf '%s\n' "$3" > "$1.toml"
@@ -147,4 +222,14 @@ bad stage_range "target.collapse_stage: expected a stage of the table motion (1 
 [target]
 collapse_stage = 9"
 bad no_target "target: expected the [target] table" "$HEAD"
+bad macro_not_biaxial "target.macro_strength: expected a biaxial scene (a [biaxial] section)" "$HEAD
+[target]
+macro_strength = { cohesion_kPa = 300, friction_deg = 50 }"
+bad macro_one_sigma3 "target.confining_kPa: expected at least two confining pressures" "$HEAD
+[target]
+macro_strength = { cohesion_kPa = 300, friction_deg = 50 }
+confining_kPa = [100]"
+bad macro_phi "target.macro_strength.friction_deg: expected the macro friction angle phi' in [0, 90) degrees, got 95" "$HEAD
+[target]
+macro_strength = { cohesion_kPa = 300, friction_deg = 95 }"
 echo "all calibration checks passed"

@@ -13,6 +13,12 @@
 //     search on the sign of metric - value; several unknowns: NLopt's
 //     derivative-free BOBYQA on the squared relative misfit);
 //   - a metric to minimise (an NRMSE against a reference CSV): NLopt.
+//   - a macro strength (c', phi') of a biaxial scene: each point is the
+//     scene run at every confining pressure of the target (one sample
+//     each, all at once), the Mohr-Coulomb envelope fitted to their peak
+//     deviators (fit_mohr_coulomb), and the misfit the RMS relative
+//     difference between those peaks and the target envelope's at the same
+//     confining pressures; NLopt's BOBYQA minimises it.
 // An optional coarse stage (`coarse_set`, e.g. a coarser D) brackets first;
 // the fine stage at the case's own scene then starts from the coarse
 // bracket, widened, and checks it before narrowing it.
@@ -24,6 +30,7 @@
 // it stopped.
 #pragma once
 #include <atomic>
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -45,10 +52,13 @@ struct calibration_spec {
   std::vector<std::string> scene_overrides;   ///< [calibration] set: every evaluation
   std::vector<std::string> coarse_overrides;  ///< [calibration] coarse_set: the coarse stage's (empty: none)
   std::vector<calibration_unknown> unknowns;
-  enum class target_kind { collapse_stage, match, minimise } target = target_kind::collapse_stage;
+  enum class target_kind { collapse_stage, match, minimise, macro_strength } target = target_kind::collapse_stage;
   int stage = 0;                 ///< collapse_stage: the stage to collapse in
   campaign_metric metric;        ///< match, minimise: the metric (collapse_stage target: built in)
   double value = 0;              ///< match: the value
+  double macro_cohesion_kPa = 0;     ///< macro_strength: the target c'
+  double macro_friction_deg = 0;     ///< macro_strength: the target phi'
+  std::vector<double> confining_kPa;  ///< macro_strength: the tests' sigma3 (biaxial.confining_kPa)
   double rel_tol = 0.02;         ///< the search stops when brackets are this narrow (relative; log space when log)
   double coarse_rel_tol = 0.1;   ///< the coarse stage's
   double coarse_widen = 1.5;     ///< the fine stage starts from the coarse bracket widened by this factor
@@ -78,7 +88,10 @@ struct calibration_options {
 struct calibration_evaluation {
   std::string stage;        ///< "coarse" or "fine"
   std::vector<double> x;    ///< the unknowns' values
-  double metric = 0;        ///< the metric (collapse stage; 0: stood); the ensemble's median
+  double metric = 0;        ///< the metric (collapse stage; 0: stood); the ensemble's median;
+                            ///< macro_strength: the RMS relative misfit of the peaks
+  double macro_cohesion_kPa = NAN, macro_friction_deg = NAN;  ///< macro_strength: the envelope fitted
+  std::vector<double> macro_q_kPa;  ///< macro_strength: the peak deviator at each confining pressure (ensemble median)
   std::string members;      ///< the ensemble's metrics, space-separated
   std::string status;       ///< done, unstable, failed
   bool from_store = false;  ///< found done in the store (not run now)
