@@ -143,7 +143,8 @@ unsigned detail::campaign_threads(unsigned threads) {
 
 void detail::run_slots(const campaign_spec& spec, const campaign_options& opt, unsigned threads, unsigned slots,
                        const std::function<const campaign_sample*()>& take,
-                       const std::function<void(const campaign_sample&, const sample_result&)>& give) {
+                       const std::function<void(const campaign_sample&, const sample_result&)>& give,
+                       std::atomic<double>* running) {
   // more threads than cores: raise oneTBB's cap (it keeps cores - 1 workers) while the campaign runs
   std::unique_ptr<tbb::global_control> allow;
   if (threads > tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism))
@@ -153,9 +154,9 @@ void detail::run_slots(const campaign_spec& spec, const campaign_options& opt, u
     while (const campaign_sample* s = take()) {
       sample_result r;
       if (s->particles < serial_particles)
-        r = run_sample(spec, *s, opt.out, nullptr, opt.stop);
+        r = run_sample(spec, *s, opt.out, nullptr, opt.stop, running);
       else
-        tbb::this_task_arena::isolate([&] { r = run_sample(spec, *s, opt.out, &ex, opt.stop); });
+        tbb::this_task_arena::isolate([&] { r = run_sample(spec, *s, opt.out, &ex, opt.stop, running); });
       give(*s, r);
     }
   };
@@ -232,6 +233,7 @@ campaign_summary run_campaign(const campaign_spec& spec, const campaign_options&
   std::mutex store_mu;  // one writer: taken once per sample, never in a step
   std::atomic<std::size_t> next{0}, running{0}, finished{0}, failed{0};
   std::atomic<double> psteps_done{0}, est_done{0};
+  std::atomic<double> running_psteps{0};  // the running samples' particle-steps so far
   const auto take = [&]() -> const campaign_sample* {
     if (opt.stop && opt.stop->load()) return nullptr;
     const std::size_t k = next.fetch_add(1);
@@ -260,7 +262,11 @@ campaign_summary run_campaign(const campaign_spec& spec, const campaign_options&
 
   progress_line progress(opt, [&] {
     const double el = std::chrono::duration<double>(clock::now() - t0).count();
-    const double rate = psteps_done.load() / el, frac = est_total > 0 ? est_done.load() / est_total : 0;
+    // the running samples count with the particle-steps they have made (the
+    // estimate's units), so a long sample shows progress before it ends
+    const double now = std::max(0.0, running_psteps.load());
+    const double rate = (psteps_done.load() + now) / el;
+    const double frac = est_total > 0 ? std::min(0.999, (est_done.load() + now) / est_total) : 0;
     std::fprintf(stderr,
                  "campaign: %zu/%zu done, %zu running, %zu failed or unstable, %.0f samples/h, %.3g "
                  "particle-steps/s, elapsed %s, ETA %s\n",
@@ -273,7 +279,7 @@ campaign_summary run_campaign(const campaign_spec& spec, const campaign_options&
                  sum.skipped, todo.size(), slots, store.file().c_str());
   std::exception_ptr fault;
   try {
-    detail::run_slots(spec, opt, threads, slots, take, give);
+    detail::run_slots(spec, opt, threads, slots, take, give, &running_psteps);
   } catch (...) {
     fault = std::current_exception();
   }

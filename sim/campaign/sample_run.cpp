@@ -149,7 +149,7 @@ const char* status_name(sample_status s) noexcept {
 }
 
 sample_result run_sample(const campaign_spec& spec, const campaign_sample& smp, const std::filesystem::path& dir,
-                         executor* ex, const std::atomic<bool>* stop) {
+                         executor* ex, const std::atomic<bool>* stop, std::atomic<double>* running) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   sample_result r;
@@ -189,7 +189,22 @@ sample_result run_sample(const campaign_spec& spec, const campaign_sample& smp, 
       last_ckpt = clock::now();
     };
     // chunks end at multiples of chunk_steps of the run, wherever it was resumed
+    double counted = 0;  // particle-steps added to *running
+    const auto count = [&] {
+      if (!running) return;
+      const double now = double(sim->steps()) * double(sim->result().particles);
+      running->fetch_add(now - counted);
+      counted = now;
+    };
+    struct uncount {  // whatever way the sample ends
+      std::atomic<double>* r;
+      const double& c;
+      ~uncount() {
+        if (r) r->fetch_add(-c);
+      }
+    } take_off{running, counted};
     while (sim->step(chunk_steps - sim->steps() % chunk_steps)) {
+      count();
       if (stop_early && sim->stages().collapse_stage != 0) {
         r.early_stop = true;
         break;

@@ -28,6 +28,7 @@ unsigned campaign_threads(unsigned threads);
 /// ends every slot and is rethrown.
 void run_slots(const campaign_spec& spec, const campaign_options& opt, unsigned threads, unsigned slots,
                const std::function<const campaign_sample*()>& take,
-               const std::function<void(const campaign_sample&, const sample_result&)>& give);
+               const std::function<void(const campaign_sample&, const sample_result&)>& give,
+               std::atomic<double>* running = nullptr);
 
 }  // namespace mpsquake::detail

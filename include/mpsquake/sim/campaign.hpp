@@ -172,10 +172,13 @@ struct sample_result {
 /// Runs one sample to its result, never throwing for the sample's own
 /// faults (an unstable or failed sample is a result). `dir` is the
 /// campaign folder: checkpoints in dir/checkpoints, series in dir/series.
-/// The loops run through `ex` (not owned; nullptr: serially).
+/// The loops run through `ex` (not owned; nullptr: serially). `running`
+/// (optional) counts the particle-steps of the run loop as they are made,
+/// for the campaign's progress line: what the sample added is taken off
+/// again when it returns.
 class executor;
 sample_result run_sample(const campaign_spec& spec, const campaign_sample& s, const std::filesystem::path& dir,
-                         executor* ex, const std::atomic<bool>* stop);
+                         executor* ex, const std::atomic<bool>* stop, std::atomic<double>* running = nullptr);
 
 struct campaign_options {
   std::filesystem::path out;       ///< the campaign folder: campaign.sqlite, series/, checkpoints/
