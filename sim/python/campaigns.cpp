@@ -174,6 +174,11 @@ void bind_campaigns(py::module_& m) {
           x["status"] = e.status;
           x["members"] = e.members;
           x["from_store"] = e.from_store;
+          if (spec.target == calibration_spec::target_kind::macro_strength) {  // the point's fitted envelope
+            x["macro_cohesion_kPa"] = e.macro_cohesion_kPa;
+            x["macro_friction_deg"] = e.macro_friction_deg;
+            x["macro_q_kPa"] = e.macro_q_kPa;
+          }
           ev.append(x);
         }
         d["evaluations"] = ev;
