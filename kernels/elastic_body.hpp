@@ -394,10 +394,13 @@ struct elastic_body {
   // adds the pressure force, which needs the neighbours' p (only r_ij, no
   // rotation), and integrates.
 
-  // Bd (bond-form damping, damping_view): the same bonds also give p_beta
-  // and the elastic pair part of g_beta, the damping model's (moduli d.mu,
-  // d.lam), into d.p and d.g; without Bd the body is exactly the undamped one.
-  template <bool L, bool F, bool Bd = false>
+  // Bd (bond-form damping, damping_view): bd_full: the same bonds also give
+  // p_beta and the elastic pair part of g_beta, the damping model's (moduli
+  // d.mu, d.lam), into d.p and d.g; bd_p (a fast tile): only p_beta, which
+  // the full tiles among the neighbours gather; bd_none: exactly the
+  // undamped body. p and f are bitwise the same in all three.
+  static constexpr int bd_none = 0, bd_p = 1, bd_full = 2;
+  template <bool L, bool F, int Bd = bd_none>
   static void bond_t(const neighbour_view<Real>& nv, const material_view<Real>& mv,
                      const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
                      const force_view<Real>& f, std::size_t begin, std::size_t end,
@@ -413,7 +416,7 @@ struct elastic_body {
       const B mui = P::load(mv.mu + i);
       B acc = P::set1(Real(0)), fx = P::set1(Real(0)), fy = P::set1(Real(0)), tq = P::set1(Real(0));
       B mubi{}, gx{}, gy{}, gq{};
-      if constexpr (Bd) {
+      if constexpr (Bd == bd_full) {
         mubi = P::load(d.mu + i);
         gx = gy = gq = P::set1(Real(0));
       }
@@ -430,7 +433,7 @@ struct elastic_body {
           fx = fx + kn * b.ex;
           fy = fy + kn * b.ey;
           tq = tq + kn * rxe;
-          if constexpr (Bd) {
+          if constexpr (Bd == bd_full) {
             const B kb = ((kh * (mubi + fetch<R>(d.mu, b))) * wp) * (b.inv_r0 * b.inv_r0);
             gx = gx + kb * b.ex;
             gy = gy + kb * b.ey;
@@ -443,8 +446,8 @@ struct elastic_body {
       P::store(f.fx + i, fx);
       P::store(f.fy + i, fy);
       P::store(f.tq + i, tq);
-      if constexpr (Bd) {
-        P::store(d.p + i, (P::set1(Real(0)) - P::load(d.lam + i) * kp) * acc);
+      if constexpr (Bd != bd_none) P::store(d.p + i, (P::set1(Real(0)) - P::load(d.lam + i) * kp) * acc);
+      if constexpr (Bd == bd_full) {
         P::store(d.g.fx + i, gx);
         P::store(d.g.fy + i, gy);
         P::store(d.g.tq + i, half * gq);
@@ -539,12 +542,21 @@ struct elastic_body {
     });
   }
 
+  // The bond form by tiles (damping_view::full): full tiles the bond form,
+  // fast tiles the particle form's arithmetic (and p_beta), equal to it in
+  // exact arithmetic there (views.hpp). The tiles are groups of max_lanes,
+  // so every instruction set and every partition makes the same choice.
   static void bond_damped(const neighbour_view<Real>& nv, const material_view<Real>& mv,
                           const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
                           const force_view<Real>& f, const damping_view<Real>& d, std::size_t b,
                           std::size_t e) {
     by_layout(nv, b, e, [&](auto L, auto F, std::size_t b0, std::size_t e0) {
-      bond_t<L.value, F.value, true>(nv, mv, s, pc, p, f, b0, e0, d);
+      for_damping_tiles(d.full, b0, e0, [&](bool full, std::size_t b1, std::size_t e1) {
+        if (full)
+          bond_t<L.value, F.value, bd_full>(nv, mv, s, pc, p, f, b1, e1, d);
+        else
+          bond_t<L.value, F.value, bd_p>(nv, mv, s, pc, p, f, b1, e1, d);
+      });
     });
   }
   static void pressure_integrate_bond_damped(const neighbour_view<Real>& nv,
@@ -556,7 +568,12 @@ struct elastic_body {
                                              const step_params<Real>& sp, std::size_t b,
                                              std::size_t e) {
     by_layout(nv, b, e, [&](auto L, auto F, std::size_t b0, std::size_t e0) {
-      pressure_integrate_t<L.value, F.value, true, true>(nv, mv, s, pc, p, f, d, v, o, sp, {}, b0, e0);
+      for_damping_tiles(d.full, b0, e0, [&](bool full, std::size_t b1, std::size_t e1) {
+        if (full)  // F_d = F + (g_beta^n - g_beta^{n-1}) / dt, prev: g_beta
+          pressure_integrate_t<L.value, F.value, true, true>(nv, mv, s, pc, p, f, d, v, o, sp, {}, b1, e1);
+        else  // F_d = F + (beta_i / dt)(F^n - F^{n-1}), prev: F
+          pressure_integrate_t<L.value, F.value, true>(nv, mv, s, pc, p, f, d, v, o, sp, {}, b1, e1);
+      });
     });
   }
 

@@ -224,6 +224,7 @@ void model<Real>::set_rayleigh(double f1_hz, double f2_hz, rayleigh_form form) {
   gy_prev.clear();
   gt_prev.clear();
   for (auto* a : {&damp_mu, &damp_lam, &damp_p, &damp_fx, &damp_fy, &damp_tq}) a->clear();
+  damp_full.clear();
   damping_form = form;
   rayleigh_a1 = rayleigh_a2 = 0;
   if (!any) return;
@@ -251,7 +252,38 @@ void model<Real>::set_rayleigh(double f1_hz, double f2_hz, rayleigh_form form) {
       damp_mu[i] = damp_beta[i] * mu[i];
       damp_lam[i] = damp_beta[i] * lam[i];
     }
+    compute_bond_tiles();
   }
+}
+
+// A tile is full when one of its particles has a neighbour (any slot: the
+// pair and the pressure terms use the same table; padding slots point at
+// the particle itself) with another beta, compared bitwise. Elsewhere the
+// bond form's g_beta,i equals beta_i g_i in exact arithmetic (views.hpp,
+// damping_view), so the tile runs the particle form's arithmetic.
+template <class Real>
+void model<Real>::compute_bond_tiles() {
+  damp_full.clear();
+  if (!bond_damped()) return;
+  damp_full.assign(stride / max_lanes, bond_all_full ? 1 : 0);
+  if (bond_all_full) return;
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < slots; ++k) {
+      const std::size_t j = std::size_t(nbr[slot(k, i)]);
+      if (damp_beta[j] != damp_beta[i]) {
+        damp_full[i / max_lanes] = 1;
+        break;
+      }
+    }
+}
+
+template <class Real>
+double model<Real>::bond_full_fraction() const {
+  const std::size_t tiles = (n + max_lanes - 1) / max_lanes;
+  if (damp_full.empty() || tiles == 0) return 0;
+  std::size_t c = 0;
+  for (std::size_t t = 0; t < tiles; ++t) c += damp_full[t] != 0;
+  return double(c) / double(tiles);
 }
 
 template <class Real>
@@ -273,6 +305,7 @@ damping_view<Real> model<Real>::damping() {
     d.lam = damp_lam.data();
     d.p = damp_p.data();
     d.g = {damp_fx.data(), damp_fy.data(), damp_tq.data()};
+    if (!damp_full.empty()) d.full = damp_full.data();
   }
   return d;
 }
@@ -432,6 +465,7 @@ void model<Real>::reorder(const particle_permutation& P) {
   if (!bond_factor.empty())
     for (auto* a : {&bond_factor, &press_factor, &press_factor_j}) P.blocked(*a, slots);
   compute_skin();
+  compute_bond_tiles();
   for (std::size_t k = 0; k < n; ++k) index_of_id[std::size_t(id[k])] = std::int32_t(k);
   compute_runs();
 }
@@ -519,6 +553,8 @@ model<To> convert(const model<From>& a) {
                       {&a.damp_fx, &b.damp_fx}, {&a.damp_fy, &b.damp_fy}, {&a.damp_tq, &b.damp_tq}})
     cv(*s, *d);
   b.damping_form = a.damping_form;
+  b.damp_full = a.damp_full;
+  b.bond_all_full = a.bond_all_full;
   b.rayleigh_a1 = a.rayleigh_a1;
   b.rayleigh_a2 = a.rayleigh_a2;
   b.nbr.resize(a.nbr.size());

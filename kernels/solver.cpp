@@ -114,31 +114,50 @@ elastic_solver<Real>::elastic_solver(model<Real>& m, double dt, const dt_estimat
     bd.input_y = vb.input_y;
     boundaries_.push_back(std::move(bd));
   }
-  if (m_.damped()) {
-    // g(u^0): the stiffness-proportional term of the first step sees no jump
-    const auto nv = m_.neighbours();
-    const auto mv = m_.material_data();
-    const auto sv = m_.state();
-    const auto pc = m_.coeffs();
-    Real* p = m_.p.data();
-    const force_view<Real> g{m_.gx_prev.data(), m_.gy_prev.data(), m_.gt_prev.data()};
-    const isa k = opt_.kernels;
-    // the bond form keeps g_beta(u^0), the damping model's force (its p into damp_p)
-    const auto mg = m_.bond_damped() ? m_.damping_material() : mv;
-    if (m_.bond_damped()) p = m_.damp_p.data();
-    ex_.parallel_for(m_.stride, opt_.grain, [&](std::size_t b, std::size_t e) {
-      pressure_pass<Real>(k, nv, mg, sv, pc, p, b, e);
-    });
-    ex_.parallel_for(m_.stride, opt_.grain, [&](std::size_t b, std::size_t e) {
-      force_pass<Real>(k, nv, mg, sv, pc, p, g, b, e);
-    });
-  }
+  if (m_.damped()) init_prev();
   table_ = std::make_unique<step_table<elastic_solver>>(stages(), *this, m_.stride, opt_.grain);
   plan_ = ex_.plan(*table_);
 }
 
 template <class Real>
 elastic_solver<Real>::~elastic_solver() = default;
+
+// g(u^0) into g*_prev: the stiffness-proportional term of the first step
+// sees no jump. The bond form keeps g_beta(u^0), the damping model's force
+// (its p into damp_p), in its full tiles and F(u^0) in the fast ones
+// (model::damp_full, marked here again: the betas may have been edited
+// since set_rayleigh).
+template <class Real>
+void elastic_solver<Real>::init_prev() {
+  const auto nv = m_.neighbours();
+  const auto mv = m_.material_data();
+  const auto sv = m_.state();
+  const auto pc = m_.coeffs();
+  const force_view<Real> g{m_.gx_prev.data(), m_.gy_prev.data(), m_.gt_prev.data()};
+  const isa k = opt_.kernels;
+  const bool bond = m_.bond_damped();
+  if (bond) m_.compute_bond_tiles();
+  const auto mg = bond ? m_.damping_material() : mv;
+  Real* p = m_.p.data();
+  Real* pb = bond ? m_.damp_p.data() : p;
+  const std::uint8_t* full = bond ? m_.damping().full : nullptr;
+  ex_.parallel_for(m_.stride, opt_.grain, [&](std::size_t b, std::size_t e) {
+    pressure_pass<Real>(k, nv, mg, sv, pc, pb, b, e);
+    if (bond) pressure_pass<Real>(k, nv, mv, sv, pc, p, b, e);
+  });
+  ex_.parallel_for(m_.stride, opt_.grain, [&](std::size_t b, std::size_t e) {
+    if (!bond) {
+      force_pass<Real>(k, nv, mv, sv, pc, p, g, b, e);
+      return;
+    }
+    for_damping_tiles(full, b, e, [&](bool f, std::size_t b1, std::size_t e1) {
+      if (f)
+        force_pass<Real>(k, nv, mg, sv, pc, pb, g, b1, e1);
+      else
+        force_pass<Real>(k, nv, mv, sv, pc, p, g, b1, e1);
+    });
+  });
+}
 
 template <class Real>
 void elastic_solver<Real>::bond_chunk(std::size_t b, std::size_t e) {

@@ -157,6 +157,7 @@ void io_model(state_archive& a, model<Real>& m) {
   for (auto* v : {&m.damp_alpha, &m.damp_beta, &m.gx_prev, &m.gy_prev, &m.gt_prev}) a.vec(*v);
   a.pod(m.damping_form);  // the bond form: its moduli and g_beta^{n-1} (in g*_prev)
   for (auto* v : {&m.damp_mu, &m.damp_lam, &m.damp_p, &m.damp_fx, &m.damp_fy, &m.damp_tq}) a.vec(*v);
+  a.vec(m.damp_full);  // the bond form's tiles: whether g*_prev holds g_beta or F there
   a.vec(m.nbr);
   for (auto* v : {&m.r0x, &m.r0y, &m.inv_r0}) a.vec(*v);
   a.flag(m.lattice_layout);
@@ -169,6 +170,7 @@ void io_model(state_archive& a, model<Real>& m) {
     for (auto* v : {&m.id, &m.mat, &m.nbonds}) ok = ok && v->size() == S;
     for (auto* v : {&m.inv_m, &m.mu, &m.ux[0], &m.ux[1], &m.vx, &m.p}) ok = ok && v->size() == S;
     ok = ok && m.nbr.size() == std::size_t(m.slots) * S;
+    ok = ok && m.damp_full.size() == (m.bond_damped() ? S / max_lanes : 0);
     for (std::size_t i = 0; ok && i < m.n; ++i) {
       const std::int32_t id = m.id[i];
       ok = id >= 0 && std::size_t(id) < m.index_of_id.size() &&
@@ -213,8 +215,9 @@ namespace {
 // The header: magic, version, a byte-order mark, the payload's size and its
 // 64-bit FNV-1a hash.
 constexpr char magic[8] = {'M', 'P', 'S', 'Q', 'S', 'A', 'V', 'E'};
-constexpr std::uint32_t format_version = 4;  // 2: receiver radius and filter; 3: rayleigh.form;
-                                             // 4: lattice.surface_correction
+constexpr std::uint32_t format_version = 5;  // 2: receiver radius and filter; 3: rayleigh.form;
+                                             // 4: lattice.surface_correction; 5: the bond
+                                             // form's tiles (model::damp_full)
 constexpr std::uint32_t byte_order = 0x01020304;
 constexpr std::size_t header_bytes = 32;
 

@@ -114,6 +114,12 @@ void pressure_force_integrate_damped_pass(isa, const neighbour_view<Real>&,
 ///   F_d = F^n + (g_beta^n - g_beta^{n-1}) / dt       (g_beta^{n-1} from d.prev, replaced)
 /// and the mass part as pressure_force_integrate_damped_pass. g_beta is
 /// bitwise the force_pass of the damping model (damping_material()).
+/// By tiles of max_lanes particles (d.full, views.hpp damping_view): the
+/// above in the full tiles; in the fast ones (every neighbour of the same
+/// beta, where g_beta = beta g in exact arithmetic) no g_beta, only p_beta
+/// into d.p (read by full neighbours), and the step of
+/// pressure_force_integrate_damped_pass with d.prev holding F^{n-1}: the
+/// particle form's cost and bits there.
 template <class Real>
 void bond_damped_pass(isa, const neighbour_view<Real>&, const material_view<Real>&,
                       const state_view<Real>&, const pair_coeffs<Real>&, Real* p,

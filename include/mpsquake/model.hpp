@@ -235,6 +235,20 @@ class model {
   rayleigh_form damping_form = rayleigh_form::particle;
   /// bond form only: beta_i mu_i, beta_i lam_i; p_beta and g_beta (scratch)
   avector<Real> damp_mu, damp_lam, damp_p, damp_fx, damp_fy, damp_tq;
+  /// bond form only: damping_view::full, [stride / max_lanes], 1 for a tile
+  /// of max_lanes particles with some neighbour of another beta (the full
+  /// bond form), 0 for a tile run with the particle form's arithmetic
+  /// (exact there, views.hpp); g*_prev then holds g_beta^{n-1} in the full
+  /// tiles and F^{n-1} in the fast ones. Made by compute_bond_tiles (from
+  /// set_rayleigh, reorder and the elastic solver's set-up).
+  avector<std::uint8_t> damp_full;
+  /// bond form: every tile full (the reference path of the tests; default
+  /// false). Takes effect at the next compute_bond_tiles.
+  bool bond_all_full = false;
+  void compute_bond_tiles();
+  /// The fraction of the tiles holding real particles that are full (bond
+  /// form; 0 otherwise).
+  double bond_full_fraction() const;
   bool damped() const noexcept { return !damp_alpha.empty(); }
   bool bond_damped() const noexcept { return damped() && damping_form == rayleigh_form::bond; }
   /// Sets a1, a2 from the reference frequencies (Hz) and alpha, beta from

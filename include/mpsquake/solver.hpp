@@ -112,6 +112,7 @@ class elastic_solver {
   void io_state(detail::state_archive& a);
 
  private:
+  void init_prev();  // g*_prev from u^0 (damped models)
   // the stages' bodies
   void bond_chunk(std::size_t b, std::size_t e);
   void save_boundaries();

@@ -170,6 +170,20 @@ struct pair_coeffs {
 /// lam = beta_i lam_i), and `prev` holds g_beta of the previous step. The
 /// bond pass writes p_beta (into p) and the elastic pair part of g_beta
 /// (into g); the integrate pass adds its pressure part and integrates.
+///
+/// Bond form, fast tiles (`full`, model::damp_full): the particles in tiles
+/// of max_lanes (a multiple of every batch width, so every instruction set
+/// and any partition of the range cut at the same places). A tile whose
+/// particles all have only neighbours of their own beta (full[t] == 0) runs
+/// the particle form's arithmetic: there g_beta,i = beta_i g_i in exact
+/// arithmetic (the pair term k (beta mu_i + beta mu_j) = beta k (mu_i + mu_j),
+/// the pressure force's beta p_i + beta p_j = beta (p_i + p_j), as p_beta,j =
+/// beta_j p_j for every j), so F_d = F + (beta_i / dt)(F^n - F^{n-1}) with
+/// `prev` holding F^{n-1} there. Tiles with full[t] != 0 (a neighbour of
+/// another beta: the band of width re about a jump of h) run the bond form
+/// with `prev` holding g_beta^{n-1}. The bond pass writes p_beta of every
+/// particle (full tiles gather it from their neighbours in fast tiles too).
+/// full == nullptr: every tile is full.
 template <class Real>
 struct damping_view {
   const Real* alpha = nullptr;
@@ -178,8 +192,29 @@ struct damping_view {
   const Real* mu = nullptr;   ///< bond form: beta_i mu_i
   const Real* lam = nullptr;  ///< bond form: beta_i lam_i
   Real* p = nullptr;          ///< bond form: p of the damping model
-  force_view<Real> g;         ///< bond form: g_beta of this step (scratch)
+  force_view<Real> g;         ///< bond form: g_beta of this step (scratch; full tiles only)
+  const std::uint8_t* full = nullptr;  ///< bond form: [stride / max_lanes], 1: a full tile
 };
+
+/// Runs fn(full, b, e) on the runs [b, e) of [begin, end) (multiples of
+/// max_lanes) whose tiles of max_lanes particles are all full or all fast
+/// (damping_view::full; nullptr: all full), in order.
+template <class Fn>
+inline void for_damping_tiles(const std::uint8_t* full, std::size_t begin, std::size_t end, Fn&& fn) {
+  if (!full) {
+    if (begin < end) fn(true, begin, end);
+    return;
+  }
+  std::size_t b = begin;
+  while (b < end) {
+    const bool f = full[b / max_lanes] != 0;
+    std::size_t e = (b / max_lanes + 1) * max_lanes;
+    while (e < end && (full[e / max_lanes] != 0) == f) e += max_lanes;
+    e = e < end ? e : end;
+    fn(f, b, e);
+    b = e;
+  }
+}
 
 /// Dashpots with 2E input on a set of boundary particles (Eqs. 21-24): the
 /// force D rho V (2 e'(t) - v) per direction, as the acceleration

@@ -15,10 +15,18 @@
 //      to round-off (K_beta = beta K in exact arithmetic; the sums are
 //      rounded in another order);
 //  (e) the damped stable step of the bond form against the empirical limit;
-//  (f) bitwise the same state for 1 and 2 threads.
+//  (f) bitwise the same state for 1 and 2 threads;
+//  (g) the fast tiles (model::damp_full 0: the particle form's arithmetic,
+//      exact there) against every tile full: a layered body with a jump of
+//      h agrees to round-off over hundreds of steps, and the fraction of
+//      full tiles is strictly between 0 and 1 (0 for one h: then the bond
+//      form is bitwise the particle form, (d));
+//  (h) the solver with both kinds of tiles: bitwise the same state and
+//      g_prev on every instruction set and for 1 and 2 threads.
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstring>
 
 #include "kt_common.hpp"
 #include "mpsquake/diagnostics.hpp"
@@ -53,6 +61,9 @@ void bond_twins(layout lay) {
   m.materials[1].damping = 0.02;
   m.set_rayleigh(2, 8, rayleigh_form::bond);
   REQUIRE(m.bond_damped());
+  // both kinds of tiles (fast and full), so both bodies are compared
+  REQUIRE(m.bond_full_fraction() > 0);
+  REQUIRE(m.bond_full_fraction() < 1);
   const auto nv = view_of(m, lay);
   const auto mv = m.material_data();
   const auto sv = m.state();
@@ -135,10 +146,13 @@ std::vector<double> free_vibration(model<double> m, double sign, int samples, in
   for (std::size_t i = 0; i < m.n; ++i)
     m.set_displacement(i, 1e-3 * std::sin(0.3 * m.x0[i]) * std::cos(0.2 * m.y0[i]),
                        1e-3 * std::cos(0.25 * m.x0[i]), 0);
-  for (auto* a : {&m.damp_mu, &m.damp_lam})
+  // the stable step of the model as set (estimate_stable_dt reads beta)
+  const dt_estimate est = estimate_stable_dt(m);
+  // the damping model and beta (the fast tiles' particle-form arithmetic
+  // uses beta_i) scaled alike; the tiles do not change
+  for (auto* a : {&m.damp_mu, &m.damp_lam, &m.damp_beta})
     for (auto& x : *a) x *= sign;
   for (auto& x : m.damp_alpha) x = 0;  // the stiffness part alone
-  const dt_estimate est = estimate_stable_dt(m);
   serial_executor ex;
   elastic_solver<double> sol(m, 0.5 * est.dt_limit, est, ex);
   std::vector<double> e;
@@ -212,10 +226,11 @@ TEST_CASE("(c) free vibration with the bond form loses energy at every sample",
 
 TEST_CASE("(d) one h for every particle: the bond form is the particle form to round-off",
           "[bond_damping][uniform]") {
-  auto body = [](rayleigh_form form, double pert) {
+  auto body = [](rayleigh_form form, double pert, bool all_full = false) {
     lattice_spec s = irregular_spec(2.1, 2.0);
     for (auto& mt : s.materials) mt.damping = 0.05;
     model<double> m = build_lattice<double>(s);
+    m.bond_all_full = all_full;
     m.set_rayleigh(2, 40, form);
     std::mt19937_64 rng(9);
     state_opts o;
@@ -228,8 +243,8 @@ TEST_CASE("(d) one h for every particle: the bond form is the particle form to r
   };
   const dt_estimate ea = estimate_stable_dt(body(rayleigh_form::particle, 0));
   const dt_estimate eb = estimate_stable_dt(body(rayleigh_form::bond, 0));
-  auto run = [&](rayleigh_form form, double pert) {
-    model<double> m = body(form, pert);
+  auto run = [&](rayleigh_form form, double pert, bool all_full = false) {
+    model<double> m = body(form, pert, all_full);
     serial_executor ex;
     elastic_solver<double> sol(m, 0.5 * ea.dt_limit, ea, ex);  // the same dt for both
     sol.step(400);
@@ -245,12 +260,21 @@ TEST_CASE("(d) one h for every particle: the bond form is the particle form to r
     return du / u;
   };
   const model<double> a = run(rayleigh_form::particle, 0);
-  const double d_bond = diff(a, run(rayleigh_form::bond, 0));
+  // every tile full: the bond form's own arithmetic, to round-off
+  const double d_bond = diff(a, run(rayleigh_form::bond, 0, true));
   const double d_ulp = diff(a, run(rayleigh_form::particle, 4e-16));
   std::printf("  uniform h, 400 steps: max |u_bond - u_particle| / max |u| = %.2e (a 4e-16 change of one "
               "u in the particle form: %.2e); dt_limit %.9e / %.9e s\n",
               d_bond, d_ulp, eb.dt_limit, ea.dt_limit);
+  CHECK(d_bond > 0);  // another sum order: not bitwise
   CHECK(d_bond <= 1e-11);
+  // with the fast tiles (all of them here) it is the particle form's
+  // arithmetic: bitwise the same state
+  const model<double> fast = run(rayleigh_form::bond, 0);
+  CHECK(fast.bond_damped());
+  CHECK(fast.bond_full_fraction() == 0);
+  CHECK(body(rayleigh_form::bond, 0, true).bond_full_fraction() == 1);
+  CHECK(state_hash(fast) == state_hash(a));
   CHECK(std::abs(eb.dt_limit / ea.dt_limit - 1) < 1e-4);
 }
 
@@ -310,4 +334,103 @@ TEST_CASE("(f) the bond form: the same bits for 1 and 2 threads", "[bond_damping
     h[t - 1] = state_hash(m);
   }
   CHECK(h[0] == h[1]);
+}
+
+namespace {
+// A rectangle of two layers, h 10 % above y = 10 D and 2 % below (and
+// another mu), in rows order: full tiles only in the band about the jump.
+model<double> layered_body(bool all_full, particle_order order = particle_order::rows) {
+  lattice_spec s = rectangle_spec(48, 24, 2.1, 1.0);
+  s.materials = {soft(), stiff()};
+  s.materials[0].damping = 0.10;
+  s.materials[1].damping = 0.02;
+  s.regions = {{polygon::rectangle(-1, -1, 50, 10), 1}};
+  s.order = order;
+  model<double> m = build_lattice<double>(s);
+  m.bond_all_full = all_full;
+  m.set_rayleigh(2, 40, rayleigh_form::bond);
+  std::mt19937_64 rng(13);
+  state_opts o;
+  o.du = 1e-4;
+  o.dth = 1e-4;
+  o.v = 0.01;
+  randomize(m, rng, o);
+  return m;
+}
+}  // namespace
+
+TEST_CASE("(g) the fast tiles against every tile full: a layered body to round-off",
+          "[bond_damping][fast]") {
+  for (particle_order order : {particle_order::rows, particle_order::morton}) {
+    const model<double> m0 = layered_body(false, order);
+    const double frac = m0.bond_full_fraction();
+    // rows order: 3 tiles of 16 per row of 48, the band of rows within re
+    // of the jump (2 each side) full: 12 of 72 tiles; Morton: wider
+    std::printf("  layered body (%s): %zu particles, full tiles %.3f\n",
+                order == particle_order::rows ? "rows" : "morton", m0.n, frac);
+    CHECK(frac > 0.1);
+    CHECK(frac < 0.5);
+    REQUIRE(layered_body(true, order).bond_full_fraction() == 1);
+    const dt_estimate est = estimate_stable_dt(m0);
+    auto run = [&](bool all_full) {
+      model<double> m = layered_body(all_full, order);
+      serial_executor ex;
+      elastic_solver<double> sol(m, 0.5 * est.dt_limit, est, ex);
+      sol.step(600);
+      return m;
+    };
+    const model<double> fast = run(false), full = run(true);
+    double du = 0, u = 0, dv = 0, v = 0;
+    for (std::size_t i = 0; i < fast.n; ++i) {
+      du = std::max({du, std::abs(fast.state().ux[i] - full.state().ux[i]),
+                     std::abs(fast.state().uy[i] - full.state().uy[i])});
+      u = std::max({u, std::abs(full.state().ux[i]), std::abs(full.state().uy[i])});
+      dv = std::max({dv, std::abs(fast.vx[i] - full.vx[i]), std::abs(fast.vy[i] - full.vy[i])});
+      v = std::max({v, std::abs(full.vx[i]), std::abs(full.vy[i])});
+    }
+    std::printf("  600 steps: max |u_fast - u_full| / max |u| = %.2e, velocities %.2e\n", du / u,
+                dv / v);
+    CHECK(du > 0);  // the fast tiles really ran another arithmetic
+    CHECK(du <= 1e-12 * u);
+    CHECK(dv <= 1e-12 * v);
+  }
+}
+
+template <class Real>
+void fast_tile_twins() {
+  auto hash_of = [](const model<Real>& m) {
+    std::uint64_t h = state_hash(m);
+    for (const auto* a : {&m.gx_prev, &m.gy_prev, &m.gt_prev})
+      for (Real x : *a) {
+        uint_of<Real> b;
+        std::memcpy(&b, &x, sizeof b);
+        h = (h ^ std::uint64_t(b)) * 1099511628211ull;
+      }
+    return h;
+  };
+  const model<Real> m0 = convert<Real>(layered_body(false, particle_order::morton));
+  REQUIRE(m0.bond_full_fraction() > 0);
+  REQUIRE(m0.bond_full_fraction() < 1);
+  const dt_estimate est = estimate_stable_dt(m0);
+  std::uint64_t ref = 0;
+  for (isa k : available_isas())
+    for (unsigned t : {1u, 2u}) {
+      INFO("isa " << isa_name(k) << ", threads " << t);
+      model<Real> m = m0;
+      tbb_executor ex(t);
+      solver_options so;
+      so.grain = 16;
+      so.kernels = k;
+      elastic_solver<Real> sol(m, 0.5 * est.dt_limit, est, ex, so);
+      sol.step(150);
+      REQUIRE(m.bond_full_fraction() == m0.bond_full_fraction());
+      const std::uint64_t h = hash_of(m);
+      if (k == isa::scalar && t == 1) ref = h;
+      CHECK(h == ref);
+    }
+}
+
+TEMPLATE_TEST_CASE("(h) the solver with fast and full tiles: the same bits on every isa and thread count",
+                   "[bond_damping][twins][determinism]", float, double) {
+  fast_tile_twins<TestType>();
 }
