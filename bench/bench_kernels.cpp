@@ -9,9 +9,11 @@
 //       pressure_force_integrate_pass
 //   BM_ElasticStep/<real>/<threads>               elastic_solver::step() (best isa)
 //   BM_ElasticStepNoGraph/double/<threads>        the same without the flow graph (diagnostic)
-//   BM_SceneStep/<elastic|boundary|damping|both|damping-bond>/<real>/<threads>
+//   BM_SceneStep/<elastic|boundary|damping|both|damping-bond|damping-bond-1h>/<real>/<threads>
 //                                                 the wave-slope step with the viscous base
-//       (2E Ricker input) and/or the Table-1 Rayleigh damping: what each costs per step
+//       (2E Ricker input) and/or the Table-1 Rayleigh damping: what each costs per step;
+//       damping-bond: rayleigh.form = "bond" (h 7/3/3 %: full tiles about the jump),
+//       damping-bond-1h: the bond form with one h (5 %) everywhere (every tile fast)
 //   BM_ElasticStepLayout/<storage>/double/<threads>  the step on the general / lattice
 //       layout, in row or Morton order
 //   BM_L3Triad/<threads>                          the triad on 3 x 8 MiB (cache-resident:
@@ -377,16 +379,17 @@ void BM_ElasticStep(benchmark::State& st, unsigned threads) {
 }
 
 // The wave-slope step with the scene's extras: the viscous base (dashpots and
-// 2E input on the bottom row) and particle-wise Rayleigh damping (7/3/3 %).
-// All variants run the same dt (below the damped limit); the cost per step is
-// what differs.
+// 2E input on the bottom row) and particle-wise Rayleigh damping (7/3/3 %,
+// or 5 % everywhere with one_h). All variants run the same dt (below the
+// damped limit); the cost per step is what differs. The bond form reports
+// the fraction of its tiles that run the full bond form (full_tiles).
 template <class Real>
 void BM_SceneStep(benchmark::State& st, bool boundary, bool damping, unsigned threads,
-                  rayleigh_form form = rayleigh_form::particle) {
+                  rayleigh_form form = rayleigh_form::particle, bool one_h = false) {
   model<Real> m = base_model<Real>();
   if (damping) {
     const double h[3] = {0.07, 0.03, 0.03};
-    for (std::size_t k = 0; k < 3; ++k) m.materials[k].damping = h[k];
+    for (std::size_t k = 0; k < 3; ++k) m.materials[k].damping = one_h ? 0.05 : h[k];
     m.set_rayleigh(2, 8, form);
   }
   std::vector<viscous_boundary> vb;
@@ -413,6 +416,7 @@ void BM_SceneStep(benchmark::State& st, bool boundary, bool damping, unsigned th
   const double it = double(st.iterations());
   st.counters["particle_steps_per_second"] = (double(m.particles()) * it) / sec;
   st.counters["bonds_per_second"] = (double(m.bond_count()) * it) / sec;
+  if (m.bond_damped()) st.counters["full_tiles"] = m.bond_full_fraction();
   st.SetLabel(std::string(isa_name(best_isa())));
 }
 
@@ -609,15 +613,15 @@ void register_all() {
   }
   for (unsigned t : {1u, 2u})
     for (const char* prec : {"float", "double"})
-      for (int v = 0; v < 5; ++v) {
-        // damping-bond: the damping with rayleigh.form = "bond"
-        const char* vn[] = {"elastic", "boundary", "damping", "both", "damping-bond"};
-        const bool b = v == 1 || v == 3, d = v >= 2;
-        const rayleigh_form f = v == 4 ? rayleigh_form::bond : rayleigh_form::particle;
+      for (int v = 0; v < 6; ++v) {
+        // damping-bond: the damping with rayleigh.form = "bond"; -1h: one h
+        const char* vn[] = {"elastic", "boundary", "damping", "both", "damping-bond", "damping-bond-1h"};
+        const bool b = v == 1 || v == 3, d = v >= 2, one_h = v == 5;
+        const rayleigh_form f = v >= 4 ? rayleigh_form::bond : rayleigh_form::particle;
         const std::string name = std::string("BM_SceneStep/") + vn[v] + "/" + prec + "/" + std::to_string(t);
         common(std::string(prec) == "float"
-                   ? benchmark::RegisterBenchmark(name.c_str(), BM_SceneStep<float>, b, d, t, f)
-                   : benchmark::RegisterBenchmark(name.c_str(), BM_SceneStep<double>, b, d, t, f),
+                   ? benchmark::RegisterBenchmark(name.c_str(), BM_SceneStep<float>, b, d, t, f, one_h)
+                   : benchmark::RegisterBenchmark(name.c_str(), BM_SceneStep<double>, b, d, t, f, one_h),
                benchmark::kMicrosecond);
       }
 }
