@@ -543,19 +543,21 @@ struct elastic_body {
   }
 
   // The bond form by tiles (damping_view::full): full tiles the bond form,
-  // fast tiles the particle form's arithmetic (and p_beta), equal to it in
-  // exact arithmetic there (views.hpp). The tiles are groups of max_lanes,
+  // fast tiles the particle form's arithmetic (and p_beta where a full tile
+  // gathers it), equal to it in exact arithmetic there (views.hpp). The tiles are groups of max_lanes,
   // so every instruction set and every partition makes the same choice.
   static void bond_damped(const neighbour_view<Real>& nv, const material_view<Real>& mv,
                           const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
                           const force_view<Real>& f, const damping_view<Real>& d, std::size_t b,
                           std::size_t e) {
     by_layout(nv, b, e, [&](auto L, auto F, std::size_t b0, std::size_t e0) {
-      for_damping_tiles(d.full, b0, e0, [&](bool full, std::size_t b1, std::size_t e1) {
-        if (full)
+      for_damping_tiles(d.full, b0, e0, [&](damping_tile t, std::size_t b1, std::size_t e1) {
+        if (t == tile_full)
           bond_t<L.value, F.value, bd_full>(nv, mv, s, pc, p, f, b1, e1, d);
-        else
+        else if (t == tile_fast_pbeta)
           bond_t<L.value, F.value, bd_p>(nv, mv, s, pc, p, f, b1, e1, d);
+        else
+          bond_t<L.value, F.value>(nv, mv, s, pc, p, f, b1, e1);
       });
     });
   }
@@ -568,8 +570,8 @@ struct elastic_body {
                                              const step_params<Real>& sp, std::size_t b,
                                              std::size_t e) {
     by_layout(nv, b, e, [&](auto L, auto F, std::size_t b0, std::size_t e0) {
-      for_damping_tiles(d.full, b0, e0, [&](bool full, std::size_t b1, std::size_t e1) {
-        if (full)  // F_d = F + (g_beta^n - g_beta^{n-1}) / dt, prev: g_beta
+      for_damping_tiles(d.full, b0, e0, [&](damping_tile t, std::size_t b1, std::size_t e1) {
+        if (t == tile_full)  // F_d = F + (g_beta^n - g_beta^{n-1}) / dt, prev: g_beta
           pressure_integrate_t<L.value, F.value, true, true>(nv, mv, s, pc, p, f, d, v, o, sp, {}, b1, e1);
         else  // F_d = F + (beta_i / dt)(F^n - F^{n-1}), prev: F
           pressure_integrate_t<L.value, F.value, true>(nv, mv, s, pc, p, f, d, v, o, sp, {}, b1, e1);

@@ -260,21 +260,29 @@ void model<Real>::set_rayleigh(double f1_hz, double f2_hz, rayleigh_form form) {
 // pair and the pressure terms use the same table; padding slots point at
 // the particle itself) with another beta, compared bitwise. Elsewhere the
 // bond form's g_beta,i equals beta_i g_i in exact arithmetic (views.hpp,
-// damping_view), so the tile runs the particle form's arithmetic.
+// damping_view), so the tile runs the particle form's arithmetic; a fast
+// tile holding a neighbour of a full tile's particle also writes p_beta.
 template <class Real>
 void model<Real>::compute_bond_tiles() {
   damp_full.clear();
   if (!bond_damped()) return;
-  damp_full.assign(stride / max_lanes, bond_all_full ? 1 : 0);
+  damp_full.assign(stride / max_lanes, bond_all_full ? tile_full : tile_fast);
   if (bond_all_full) return;
   for (std::size_t i = 0; i < n; ++i)
     for (int k = 0; k < slots; ++k) {
       const std::size_t j = std::size_t(nbr[slot(k, i)]);
       if (damp_beta[j] != damp_beta[i]) {
-        damp_full[i / max_lanes] = 1;
+        damp_full[i / max_lanes] = tile_full;
         break;
       }
     }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (damp_full[i / max_lanes] != tile_full) continue;
+    for (int k = 0; k < slots; ++k) {
+      const std::size_t t = std::size_t(nbr[slot(k, i)]) / max_lanes;
+      if (damp_full[t] == tile_fast) damp_full[t] = tile_fast_pbeta;
+    }
+  }
 }
 
 template <class Real>
@@ -282,7 +290,7 @@ double model<Real>::bond_full_fraction() const {
   const std::size_t tiles = (n + max_lanes - 1) / max_lanes;
   if (damp_full.empty() || tiles == 0) return 0;
   std::size_t c = 0;
-  for (std::size_t t = 0; t < tiles; ++t) c += damp_full[t] != 0;
+  for (std::size_t t = 0; t < tiles; ++t) c += damp_full[t] == tile_full;
   return double(c) / double(tiles);
 }
 

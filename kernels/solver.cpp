@@ -150,8 +150,8 @@ void elastic_solver<Real>::init_prev() {
       force_pass<Real>(k, nv, mv, sv, pc, p, g, b, e);
       return;
     }
-    for_damping_tiles(full, b, e, [&](bool f, std::size_t b1, std::size_t e1) {
-      if (f)
+    for_damping_tiles(full, b, e, [&](damping_tile t, std::size_t b1, std::size_t e1) {
+      if (t == tile_full)
         force_pass<Real>(k, nv, mg, sv, pc, pb, g, b1, e1);
       else
         force_pass<Real>(k, nv, mv, sv, pc, p, g, b1, e1);

@@ -235,11 +235,12 @@ class model {
   rayleigh_form damping_form = rayleigh_form::particle;
   /// bond form only: beta_i mu_i, beta_i lam_i; p_beta and g_beta (scratch)
   avector<Real> damp_mu, damp_lam, damp_p, damp_fx, damp_fy, damp_tq;
-  /// bond form only: damping_view::full, [stride / max_lanes], 1 for a tile
-  /// of max_lanes particles with some neighbour of another beta (the full
-  /// bond form), 0 for a tile run with the particle form's arithmetic
-  /// (exact there, views.hpp); g*_prev then holds g_beta^{n-1} in the full
-  /// tiles and F^{n-1} in the fast ones. Made by compute_bond_tiles (from
+  /// bond form only: damping_view::full, [stride / max_lanes], tile_full
+  /// for a tile of max_lanes particles with some neighbour of another beta
+  /// (the full bond form), tile_fast (or tile_fast_pbeta: it also writes
+  /// p_beta for a full tile to gather) for a tile run with the particle
+  /// form's arithmetic (exact there, views.hpp); g*_prev then holds
+  /// g_beta^{n-1} in the full tiles and F^{n-1} in the fast ones. Made by compute_bond_tiles (from
   /// set_rayleigh, reorder and the elastic solver's set-up).
   avector<std::uint8_t> damp_full;
   /// bond form: every tile full (the reference path of the tests; default

@@ -181,8 +181,9 @@ struct pair_coeffs {
 /// beta_j p_j for every j), so F_d = F + (beta_i / dt)(F^n - F^{n-1}) with
 /// `prev` holding F^{n-1} there. Tiles with full[t] != 0 (a neighbour of
 /// another beta: the band of width re about a jump of h) run the bond form
-/// with `prev` holding g_beta^{n-1}. The bond pass writes p_beta of every
-/// particle (full tiles gather it from their neighbours in fast tiles too).
+/// with `prev` holding g_beta^{n-1}. The full tiles gather p_beta of their
+/// neighbours, so the bond pass writes p_beta in the full tiles and in the
+/// fast tiles holding such a neighbour (tile_fast_pbeta), not elsewhere.
 /// full == nullptr: every tile is full.
 template <class Real>
 struct damping_view {
@@ -193,25 +194,32 @@ struct damping_view {
   const Real* lam = nullptr;  ///< bond form: beta_i lam_i
   Real* p = nullptr;          ///< bond form: p of the damping model
   force_view<Real> g;         ///< bond form: g_beta of this step (scratch; full tiles only)
-  const std::uint8_t* full = nullptr;  ///< bond form: [stride / max_lanes], 1: a full tile
+  const std::uint8_t* full = nullptr;  ///< bond form: [stride / max_lanes], a damping_tile each
 };
 
-/// Runs fn(full, b, e) on the runs [b, e) of [begin, end) (multiples of
-/// max_lanes) whose tiles of max_lanes particles are all full or all fast
-/// (damping_view::full; nullptr: all full), in order.
+/// The kinds of tile of damping_view::full.
+enum damping_tile : std::uint8_t {
+  tile_fast = 0,        ///< the particle form's arithmetic, no p_beta
+  tile_full = 1,        ///< the bond form
+  tile_fast_pbeta = 2,  ///< fast, and p_beta for a full tile's gather
+};
+
+/// Runs fn(kind, b, e) on the runs [b, e) of [begin, end) (multiples of
+/// max_lanes) whose tiles of max_lanes particles are all of one
+/// damping_tile kind (damping_view::full; nullptr: all tile_full), in order.
 template <class Fn>
 inline void for_damping_tiles(const std::uint8_t* full, std::size_t begin, std::size_t end, Fn&& fn) {
   if (!full) {
-    if (begin < end) fn(true, begin, end);
+    if (begin < end) fn(tile_full, begin, end);
     return;
   }
   std::size_t b = begin;
   while (b < end) {
-    const bool f = full[b / max_lanes] != 0;
+    const std::uint8_t f = full[b / max_lanes];
     std::size_t e = (b / max_lanes + 1) * max_lanes;
-    while (e < end && (full[e / max_lanes] != 0) == f) e += max_lanes;
+    while (e < end && full[e / max_lanes] == f) e += max_lanes;
     e = e < end ? e : end;
-    fn(f, b, e);
+    fn(damping_tile(f), b, e);
     b = e;
   }
 }

@@ -16,7 +16,7 @@
 //      rounded in another order);
 //  (e) the damped stable step of the bond form against the empirical limit;
 //  (f) bitwise the same state for 1 and 2 threads;
-//  (g) the fast tiles (model::damp_full 0: the particle form's arithmetic,
+//  (g) the fast tiles (model::damp_full: the particle form's arithmetic,
 //      exact there) against every tile full: a layered body with a jump of
 //      h agrees to round-off over hundreds of steps, and the fraction of
 //      full tiles is strictly between 0 and 1 (0 for one h: then the bond
@@ -370,6 +370,12 @@ TEST_CASE("(g) the fast tiles against every tile full: a layered body to round-o
                 order == particle_order::rows ? "rows" : "morton", m0.n, frac);
     CHECK(frac > 0.1);
     CHECK(frac < 0.5);
+    // fast tiles of both kinds: with p_beta for a full neighbour, and without
+    std::size_t kinds[3] = {0, 0, 0};
+    for (std::size_t t = 0; t < (m0.n + max_lanes - 1) / max_lanes; ++t) ++kinds[m0.damp_full[t] % 3];
+    CHECK(kinds[tile_fast] > 0);
+    CHECK(kinds[tile_fast_pbeta] > 0);
+    CHECK(double(kinds[tile_full]) == frac * double(kinds[0] + kinds[1] + kinds[2]));
     REQUIRE(layered_body(true, order).bond_full_fraction() == 1);
     const dt_estimate est = estimate_stable_dt(m0);
     auto run = [&](bool all_full) {
