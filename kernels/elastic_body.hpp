@@ -544,8 +544,9 @@ struct elastic_body {
 
   // The bond form by tiles (damping_view::full): full tiles the bond form,
   // fast tiles the particle form's arithmetic (and p_beta where a full tile
-  // gathers it), equal to it in exact arithmetic there (views.hpp). The tiles are groups of max_lanes,
-  // so every instruction set and every partition makes the same choice.
+  // gathers it), equal to it in exact arithmetic there (views.hpp). The
+  // tiles are groups of max_lanes, so every instruction set and every
+  // partition makes the same choice.
   static void bond_damped(const neighbour_view<Real>& nv, const material_view<Real>& mv,
                           const state_view<Real>& s, const pair_coeffs<Real>& pc, Real* p,
                           const force_view<Real>& f, const damping_view<Real>& d, std::size_t b,
