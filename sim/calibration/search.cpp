@@ -120,7 +120,14 @@ class evaluator {
     campaign_options o;
     o.out = opt_.out;
     o.threads = opt_.threads;
-    o.progress = false;
+    // a long evaluation (a fine D) shows how far its runs are, every 30 s
+    o.progress = opt_.progress;
+    o.banner = false;
+    o.progress_interval = 30;
+    const std::string first = std::to_string(evaluations.size() + 1);
+    o.progress_label = "calibrate: " + stage +
+                       (xs.size() > 1 ? " evaluations " + first + "-" + std::to_string(evaluations.size() + xs.size())
+                                      : " evaluation " + first) + ", runs";
     o.stop = opt_.stop;
     o.keep_other_rows = true;
     bool any_new = false;

@@ -268,13 +268,13 @@ campaign_summary run_campaign(const campaign_spec& spec, const campaign_options&
     const double rate = (psteps_done.load() + now) / el;
     const double frac = est_total > 0 ? std::min(0.999, (est_done.load() + now) / est_total) : 0;
     std::fprintf(stderr,
-                 "campaign: %zu/%zu done, %zu running, %zu failed or unstable, %.0f samples/h, %.3g "
-                 "particle-steps/s, elapsed %s, ETA %s\n",
+                 "%s: %zu/%zu done, %zu running, %zu failed or unstable, %.0f samples/h, %.3g "
+                 "particle-steps/s, elapsed %s, ETA %s\n", opt.progress_label.c_str(),
                  sum.skipped + finished.load(), sum.samples, running.load(), failed.load(),
                  3600.0 * double(finished.load()) / el, rate, fmt_duration(el).c_str(),
                  frac > 0 ? fmt_duration(el * (1 - frac) / frac).c_str() : "?");
   });
-  if (opt.progress)
+  if (opt.progress && opt.banner)
     std::fprintf(stderr, "campaign: %zu samples (%zu done before), %zu to run, %u at once, store %s\n", sum.samples,
                  sum.skipped, todo.size(), slots, store.file().c_str());
   std::exception_ptr fault;

@@ -185,6 +185,8 @@ struct campaign_options {
   unsigned threads = 0;            ///< workers of the one arena (0: all cores)
   bool progress = true;            ///< progress lines on stderr
   double progress_interval = 5;    ///< s
+  bool banner = true;              ///< with progress: the opening line (samples, store)
+  std::string progress_label = "campaign";  ///< the progress lines' first word
   const std::atomic<bool>* stop = nullptr;  ///< set: stop (checkpoint running samples) and return
   int shard = 0, shards = 1;       ///< run only the samples with index % shards == shard
   std::size_t limit = 0;           ///< run at most this many samples now (0: all), for tests
