@@ -45,12 +45,6 @@ std::string target_text(const calibration_spec& spec) {
   return b;
 }
 
-// the one-unknown targets whose answer is an interval
-bool interval_target(const calibration_spec& spec) {
-  return spec.unknowns.size() == 1 && (spec.target == calibration_spec::target_kind::collapse_stage ||
-                                       spec.target == calibration_spec::target_kind::match);
-}
-
 // the evaluation at the answer (the best one the search saw)
 const calibration_evaluation* answer_evaluation(const calibration_result& r) {
   for (const auto& e : r.evaluations)
@@ -132,7 +126,7 @@ int calibrate_command(const calibrate_cli& c) {
     ans += b;
   }
   if (macro) ans += macro_answer(spec, r);
-  if (interval_target(spec)) {
+  if (spec.bracketed()) {
     std::snprintf(b, sizeof b,
                   "[interval]\n# the values of %s that meet the target: from the lower end to the upper end;\n"
                   "# each end lies between its two numbers (equal: a bound of the search)\nlower = [%.17g, %.17g]\n"
@@ -156,7 +150,7 @@ int calibrate_command(const calibrate_cli& c) {
                 a ? a->macro_cohesion_kPa : NAN, a ? a->macro_friction_deg : NAN, spec.macro_cohesion_kPa,
                 spec.macro_friction_deg, a ? a->metric : NAN);
   }
-  if (interval_target(spec))
+  if (spec.bracketed())
     std::printf("  interval: lower end in [%.6g, %.6g], upper end in [%.6g, %.6g]\n", r.lower_lo, r.lower_hi,
                 r.upper_lo, r.upper_hi);
   std::printf("  %s/answer.toml, %s/calibration.csv\n", c.out.c_str(), c.out.c_str());

@@ -491,9 +491,7 @@ calibration_result run_calibration(const calibration_spec& spec, const calibrati
   evaluator ev(spec, opt);
   calibration_result res;
   try {
-    const bool one = spec.unknowns.size() == 1 && (spec.target == calibration_spec::target_kind::collapse_stage ||
-                                                   spec.target == calibration_spec::target_kind::match);
-    if (one) bracketing(spec, opt, ev, res);
+    if (spec.bracketed()) bracketing(spec, opt, ev, res);
     else optimise(spec, ev, res);
   } catch (const evaluator::stopped_error&) {
     res.stopped = true;

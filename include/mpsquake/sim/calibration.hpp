@@ -74,6 +74,12 @@ struct calibration_spec {
   std::size_t ensemble = 1;
   double jitter = 0.01;
   double checkpoint_s = 300;
+
+  /// Searched by bracketing (one unknown, a collapse stage or a value to
+  /// match): the answer is an interval. Otherwise NLopt.
+  bool bracketed() const noexcept {
+    return unknowns.size() == 1 && (target == target_kind::collapse_stage || target == target_kind::match);
+  }
 };
 
 calibration_spec load_calibration(const std::filesystem::path& file, const std::vector<std::string>& cli_sets = {});
